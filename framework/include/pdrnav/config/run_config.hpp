@@ -1,0 +1,23 @@
+#pragma once
+// The deployment configuration of a run: which sensor, how to treat bad rows, and every
+// tuning value of the PDR core. config/reference.yaml documents each key; this file is the
+// one place that maps YAML keys (with units in their names) to the SI parameter structs.
+#include <string>
+
+#include "pdrnav/config/config_node.hpp"
+#include "pdrnav/core/pdr_parameters.hpp"
+
+namespace pdrnav {
+
+struct RunConfig {
+  std::string source;          // the file it came from ("" for built-in defaults)
+  std::string sensor_profile;  // input.sensor: a profile name or path ("" = canonical CSV)
+  bool skip_bad_rows = false;  // input.skip_bad_rows
+  PdrParameters pdr;
+};
+
+// Reads and validates a run configuration; unknown keys and bad values throw ConfigError.
+RunConfig load_run_config(const std::string& file);
+RunConfig run_config_from(const ConfigNode& root);
+
+}  // namespace pdrnav

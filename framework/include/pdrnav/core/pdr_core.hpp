@@ -1,0 +1,112 @@
+#pragma once
+// The PDR core (the paper's "black box", section 1.1): one IMU sample in at a time,
+// footfall events out. Streaming and causal; the only look-ahead is half the zero-velocity
+// detector's window, by which the navigation solution lags the newest sample.
+//
+//   sample -> TimestampGuard -> InitialAlignment (once) -> window -> ZeroVelocityDetector
+//          -> Strapdown + ErrorStateFilter propagate -> ZUPT/ZARU while still -> Footfall
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "pdrnav/core/error_state_filter.hpp"
+#include "pdrnav/core/footfall.hpp"
+#include "pdrnav/core/imu_sample.hpp"
+#include "pdrnav/core/initial_alignment.hpp"
+#include "pdrnav/core/pdr_parameters.hpp"
+#include "pdrnav/core/strapdown.hpp"
+#include "pdrnav/core/timestamp_guard.hpp"
+#include "pdrnav/core/zero_velocity_detector.hpp"
+
+namespace pdrnav {
+
+struct PdrStats {
+  std::uint64_t samples_in = 0;         // everything pushed
+  std::uint64_t samples_navigated = 0;  // integrated by the strapdown
+  std::uint64_t still_samples = 0;      // zero-velocity updates applied
+  std::uint64_t footfalls = 0;
+  std::uint64_t saturated_samples = 0;  // gyro at its range limit
+  std::uint64_t alignment_restarts = 0;
+  double aligned_at_t = 0.0;
+  double distance_m = 0.0;              // horizontal path length between footfalls
+  TimingStats timing;
+};
+
+class PdrCore {
+ public:
+  explicit PdrCore(const PdrParameters& params = {});
+
+  // Feeds one sample. Returns true when it completed a footfall (see footfall()).
+  bool push(const ImuSample& sample);
+  // End of input: processes the samples still inside the detector window. Returns true when
+  // that closed a last stance (see footfall()).
+  bool finish();
+
+  const Footfall& footfall() const { return footfall_; }
+  bool aligned() const { return aligned_; }
+  const NavState& state() const { return ins_.state(); }
+  const ErrorStateFilter& filter() const { return filter_; }
+  const Eigen::Vector3d& gyro_bias() const { return gyro_bias_; }
+  const Eigen::Vector3d& accel_bias() const { return accel_bias_; }
+  // Last detector decision (for diagnostics and tests).
+  const ZeroVelocityDetector::Decision& last_decision() const { return decision_; }
+  PdrStats stats() const;
+  const PdrParameters& parameters() const { return params_; }
+
+ private:
+  struct Pending {
+    ImuSample s;
+    double dt = 0.0;
+  };
+  void start(const AlignmentResult& a);
+  bool process(const Pending& p, bool still);
+  void inflate_for_clipping(const Pending& p);
+  bool velocity_consistent_with_rest() const;
+  void apply(const ErrorStateFilter::Vector15& dx);
+  void accumulate_stance(const Pending& p, const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel);
+  bool close_stance();
+
+  PdrParameters params_;
+  TimestampGuard clock_;
+  InitialAlignment alignment_;
+  bool aligned_ = false;
+  std::optional<ZeroVelocityDetector> detector_;
+  Strapdown ins_;
+  ErrorStateFilter filter_;
+  Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_bias_ = Eigen::Vector3d::Zero();
+
+  // Detector window: samples in a ring, corrected gyro/accel mirrored (each written at i and
+  // i + W) so any window is one contiguous run.
+  int window_ = 0;
+  std::vector<Pending> ring_;
+  std::vector<Eigen::Vector3d> ring_gyro_, ring_accel_;
+  std::uint64_t pushed_ = 0;
+  ZeroVelocityDetector::Decision decision_;
+  std::uint32_t still_run_ = 0;     // consecutive still decisions of the detector
+  std::uint32_t override_run_ = 0;  // still_run_ that overrides the velocity prior
+
+  // Previous navigated sample (bias-corrected).
+  Eigen::Vector3d prev_gyro_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d prev_accel_ = Eigen::Vector3d::Zero();
+  double nav_t_ = 0.0;
+
+  std::uint32_t clip_run_[3] = {0, 0, 0};  // consecutive clipped samples per gyro axis
+
+  // The open stance.
+  bool in_stance_ = false;
+  std::uint32_t stance_n_ = 0;
+  double stance_t0_ = 0.0, stance_t1_ = 0.0;
+  Eigen::Vector3d stance_f_ = Eigen::Vector3d::Zero(), stance_m_ = Eigen::Vector3d::Zero();
+  double stance_wz_ = 0.0;
+  std::uint32_t stance_mag_n_ = 0;
+  NavState stance_end_;
+
+  Footfall footfall_;
+  bool have_footfall_ = false;
+  double last_yaw_enu_ = 0.0;
+  PdrStats stats_;
+};
+
+}  // namespace pdrnav

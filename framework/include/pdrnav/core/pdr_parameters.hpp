@@ -1,0 +1,70 @@
+#pragma once
+// Tuning of the PDR core. Plain values with SI units in their names; defaults are the
+// shipped configuration (config/reference.yaml documents each one). The YAML mapping is in
+// config/pipeline_config.cpp so the core does not depend on any file format.
+#include <numbers>
+
+namespace pdrnav {
+
+struct AlignmentParameters {
+  double duration_s = 0.4;             // stillness needed before navigation starts
+  double max_gyro_rad_s = 0.15;        // |w| above this restarts the alignment window
+  double max_accel_dev_mps2 = 0.6;     // | |f| - g | above this restarts it
+  double initial_heading_deg = 0.0;    // compass heading of body x at the start
+};
+
+struct TimingParameters {
+  double max_gap_s = 0.02;             // larger forward steps are counted as gaps
+  double max_step_s = 0.05;            // longest step ever integrated at once (after a gap)
+  double min_dt_fraction = 0.5;        // a repeated timestamp advances by this x nominal dt
+};
+
+struct DetectorParameters {
+  double window_s = 0.025;             // SHOE window (at least 3 samples)
+  double sigma_accel_mps2 = 0.01;      // SHOE normalisation (Skog et al. 2010)
+  double sigma_gyro_rad_s = 0.1 * std::numbers::pi / 180.0;
+  double threshold = 1.0e7;            // base gamma: the classic fixed threshold
+  bool adaptive = true;                // raise gamma with the recent gait (causal)
+  double adaptive_max_threshold = 1.0e9;
+  double adaptive_fraction = 0.3;      // gamma = valley + fraction * (peak - valley), log10 domain
+  double adaptive_horizon_s = 2.0;     // valley/peak memory: about one slow gait cycle
+  double min_stance_s = 0.03;          // shorter still periods are not footfalls
+  // Velocity prior (after Wahlstrom et al. 2019): SHOE cannot tell a foot that coasts through
+  // mid-swing without turning from one at rest. A new stance is accepted only while the INS
+  // velocity is consistent with zero, v^T (P_vv + R)^-1 v <= velocity_gate_chi2, or once the
+  // detector has insisted for override_s. As P_vv grows after a missed stance the gate
+  // opens by itself, so a drifted velocity cannot lock the ZUPT out. 0 disables the gate.
+  double velocity_gate_chi2 = 16.0;
+  double override_s = 0.08;
+};
+
+struct FilterParameters {
+  double gravity_mps2 = 9.80665;       // 0: use |f| measured during alignment
+  double accel_noise_mps2 = 0.5;       // inflated over datasheets, as OpenShoe does
+  double gyro_noise_rad_s = 0.5 * std::numbers::pi / 180.0;
+  double accel_bias_walk_mps2_sqrt_s = 1e-4;
+  double gyro_bias_walk_rad_s_sqrt_s = 1e-5;
+  double zupt_noise_mps = 0.01;
+  bool zaru = true;                    // zero angular rate update while still
+  double zaru_noise_rad_s = 0.2 * std::numbers::pi / 180.0;
+  double zaru_max_rate_rad_s = 0.2;    // only when the foot barely turns
+  // A clipped gyro loses rotation the filter cannot see. Samples at or above
+  // gyro_saturation_rad_s (from the sensor profile's range; 0: never) add
+  // (saturated_rate_sigma_rad_s * dt)^2 to the attitude variance, so the next ZUPT may
+  // correct the tilt they spoiled and the velocity gate widens accordingly.
+  double gyro_saturation_rad_s = 0.0;
+  double saturated_rate_sigma_rad_s = 3.0;
+  double initial_tilt_sigma_rad = 1.0 * std::numbers::pi / 180.0;
+  double initial_heading_sigma_rad = 0.1 * std::numbers::pi / 180.0;
+  double initial_accel_bias_sigma_mps2 = 0.05;
+  double initial_gyro_bias_sigma_rad_s = 0.05 * std::numbers::pi / 180.0;
+};
+
+struct PdrParameters {
+  AlignmentParameters alignment;
+  TimingParameters timing;
+  DetectorParameters detector;
+  FilterParameters filter;
+};
+
+}  // namespace pdrnav

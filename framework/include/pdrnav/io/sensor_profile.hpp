@@ -1,0 +1,47 @@
+#pragma once
+// How a foreign IMU log maps to canonical samples: which columns, which units, which axes.
+// Profiles live in config/sensors/*.yaml; the core never sees anything but canonical samples.
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+
+namespace pdrnav {
+
+class ConfigNode;
+
+struct SensorProfile {
+  // A column chosen by header name or by 0-based index. A name matches a header field that
+  // equals it or ends with ":" + name (SensorConnect prefixes a device id).
+  struct Column {
+    std::string name;
+    int index = -1;
+  };
+
+  std::string name = "canonical";
+  bool has_header = true;
+  char delimiter = ',';
+  std::optional<Column> time;      // absent: times come from rate_hz
+  double time_to_s = 1.0;
+  double rate_hz = 0.0;            // used only when there is no time column
+  Column gyro[3];
+  Column accel[3];
+  std::optional<std::array<Column, 3>> mag;  // absent: the log has no magnetometer
+  bool mag_optional = false;       // canonical: mag columns used when the header has them
+  double gyro_to_rad_s = 1.0;
+  double accel_to_m_s2 = 1.0;
+  double mag_to_uT = 1.0;
+  // Full-scale gyro range (gyro_range_deg_s in the file; 0 = unknown). Samples at the limit
+  // are clipped, which the PDR core accounts for.
+  double gyro_range_rad_s = 0.0;
+  // v_FLU = axes_to_flu * v_sensor; a signed permutation or any rotation.
+  Eigen::Matrix3d axes_to_flu = Eigen::Matrix3d::Identity();
+
+  // The canonical CSV: header t,gx,gy,gz,ax,ay,az[,mx,my,mz] in s, rad/s, m/s^2, uT, FLU.
+  static SensorProfile canonical();
+  // Loads and validates a profile file; unknown keys and bad values throw ConfigError.
+  static SensorProfile load(const std::string& file);
+  static SensorProfile from_config(const ConfigNode& node);
+};
+
+}  // namespace pdrnav

@@ -1,0 +1,34 @@
+#pragma once
+// Writes the track CSV: one row per footfall, header
+//   t,x,y,z,heading_deg,vx,vy,vz,roll_deg,pitch_deg,step_m,sigma_xy_m,sigma_heading_deg,pdr_heading_deg,source
+// x east, y north, z up (m from the start); headings in compass degrees clockwise from north.
+// Rows are flushed as they go out in blocks, and always on close or destruction, so an error
+// later in the input never loses what was already written.
+#include <cstdio>
+#include <string>
+
+#include "pdrnav/track/track_point.hpp"
+
+namespace pdrnav {
+
+class TrackCsvWriter {
+ public:
+  explicit TrackCsvWriter(const std::string& path);  // "-" writes to stdout
+  ~TrackCsvWriter();
+  TrackCsvWriter(const TrackCsvWriter&) = delete;
+  TrackCsvWriter& operator=(const TrackCsvWriter&) = delete;
+
+  void write(const TrackPoint& p);
+  void flush();
+  void close();
+  std::size_t rows() const { return rows_; }
+  static const char* header();
+
+ private:
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  bool owned_ = false;
+  std::size_t rows_ = 0;
+};
+
+}  // namespace pdrnav

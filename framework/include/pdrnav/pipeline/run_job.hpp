@@ -1,0 +1,44 @@
+#pragma once
+// The replay pipeline, one way: IMU log -> PDR core -> footfalls -> track -> track CSV.
+// `pdrnav run` is a thin wrapper over this, and the integration tests call it directly.
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "pdrnav/config/run_config.hpp"
+#include "pdrnav/core/pdr_core.hpp"
+#include "pdrnav/io/imu_log_reader.hpp"
+
+namespace pdrnav {
+
+struct RunRequest {
+  std::string input;        // IMU log (.csv or .csv.gz)
+  std::string output;       // track CSV ("-" for stdout, "" for none)
+  SensorProfile profile = SensorProfile::canonical();
+  RunConfig config;
+  // Called now and then with the fraction of the input read (0..1).
+  std::function<void(double)> progress;
+};
+
+struct RunSummary {
+  std::uint64_t samples = 0;        // rows read from the log
+  std::uint64_t rows_skipped = 0;   // bad rows skipped (skip_bad_rows)
+  std::string first_skip_reason;
+  std::uint64_t footfalls = 0;
+  double distance_m = 0.0;          // horizontal path length of the track
+  double duration_s = 0.0;          // time span of the log
+  double wall_s = 0.0;              // processing time
+  double samples_per_s = 0.0;
+  Eigen::Vector3d final_position = Eigen::Vector3d::Zero();
+  double final_heading_deg = 0.0;
+  PdrStats pdr;
+};
+
+// Runs the whole pipeline. Errors in the input throw InputError after the track rows written
+// so far have been flushed and the file closed.
+RunSummary run_pipeline(const RunRequest& request);
+
+// The PDR parameters implied by a config and a sensor profile (e.g. the gyro range).
+PdrParameters effective_pdr_parameters(const RunConfig& config, const SensorProfile& profile);
+
+}  // namespace pdrnav

@@ -1,0 +1,23 @@
+#pragma once
+// Turns footfalls into the fused track. Without heading aiding the fused heading is the PDR
+// heading and positions are the PDR core's; heading-aiding modules (later) add a correction
+// that rotates each step vector about the vertical.
+#include "pdrnav/core/footfall.hpp"
+#include "pdrnav/track/track_point.hpp"
+
+namespace pdrnav {
+
+class TrackBuilder {
+ public:
+  // The point for this footfall with the current heading correction (rad, clockwise).
+  const TrackPoint& add(const Footfall& f, double heading_correction_rad = 0.0);
+  const TrackPoint& last() const { return point_; }
+  double distance_m() const { return distance_m_; }
+
+ private:
+  TrackPoint point_;
+  bool started_ = false;
+  double distance_m_ = 0.0;
+};
+
+}  // namespace pdrnav

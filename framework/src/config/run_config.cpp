@@ -1,0 +1,94 @@
+#include "pdrnav/config/run_config.hpp"
+
+#include <limits>
+#include <numbers>
+
+namespace pdrnav {
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Reads an angle-valued key given in degrees into radians, keeping the default.
+double degrees(const ConfigNode& n, const std::string& key, double default_rad, double min_deg = 0.0,
+               double max_deg = kInf) {
+  return n.number(key, default_rad / kDeg, min_deg, max_deg) * kDeg;
+}
+
+void read_alignment(const ConfigNode& n, AlignmentParameters& p) {
+  p.duration_s = n.number("duration_s", p.duration_s, 0.05, 60.0);
+  p.max_gyro_rad_s = degrees(n, "max_gyro_deg_s", p.max_gyro_rad_s, 0.01, 1000.0);
+  p.max_accel_dev_mps2 = n.number("max_accel_deviation_mps2", p.max_accel_dev_mps2, 0.01, 10.0);
+  p.initial_heading_deg = n.number("initial_heading_deg", p.initial_heading_deg, -360.0, 360.0);
+  n.reject_unknown_keys();
+}
+
+void read_timing(const ConfigNode& n, TimingParameters& p) {
+  p.max_gap_s = n.number("max_gap_s", p.max_gap_s, 1e-4, 10.0);
+  p.max_step_s = n.number("max_step_s", p.max_step_s, 1e-4, 10.0);
+  p.min_dt_fraction = n.number("min_dt_fraction", p.min_dt_fraction, 0.0, 1.0);
+  if (p.max_step_s < p.max_gap_s) n.fail("max_step_s", "must not be smaller than max_gap_s");
+  n.reject_unknown_keys();
+}
+
+void read_detector(const ConfigNode& n, DetectorParameters& p) {
+  p.window_s = n.number("window_s", p.window_s, 1e-3, 1.0);
+  p.sigma_accel_mps2 = n.number("sigma_accel_mps2", p.sigma_accel_mps2, 1e-6, 10.0);
+  p.sigma_gyro_rad_s = degrees(n, "sigma_gyro_deg_s", p.sigma_gyro_rad_s, 1e-6, 100.0);
+  p.threshold = n.number("threshold", p.threshold, 1e-3, 1e15);
+  p.adaptive = n.boolean("adaptive", p.adaptive);
+  p.adaptive_max_threshold = n.number("adaptive_max_threshold", p.adaptive_max_threshold, 1e-3, 1e15);
+  p.adaptive_fraction = n.number("adaptive_fraction", p.adaptive_fraction, 0.0, 1.0);
+  p.adaptive_horizon_s = n.number("adaptive_horizon_s", p.adaptive_horizon_s, 0.1, 60.0);
+  p.min_stance_s = n.number("min_stance_s", p.min_stance_s, 0.0, 10.0);
+  p.velocity_gate_chi2 = n.number("velocity_gate_chi2", p.velocity_gate_chi2, 0.0, 1e6);
+  p.override_s = n.number("velocity_gate_override_s", p.override_s, 0.0, 10.0);
+  if (p.adaptive_max_threshold < p.threshold)
+    n.fail("adaptive_max_threshold", "must not be smaller than threshold");
+  n.reject_unknown_keys();
+}
+
+void read_filter(const ConfigNode& n, FilterParameters& p) {
+  p.gravity_mps2 = n.number("gravity_mps2", p.gravity_mps2, 0.0, 20.0);
+  if (p.gravity_mps2 != 0.0 && p.gravity_mps2 < 9.7) n.fail("gravity_mps2", "expected 0 (measure at alignment) or 9.7-9.9");
+  p.accel_noise_mps2 = n.number("accel_noise_mps2", p.accel_noise_mps2, 1e-6, 100.0);
+  p.gyro_noise_rad_s = degrees(n, "gyro_noise_deg_s", p.gyro_noise_rad_s, 1e-6, 100.0);
+  p.accel_bias_walk_mps2_sqrt_s = n.number("accel_bias_walk_mps2_sqrt_s", p.accel_bias_walk_mps2_sqrt_s, 0.0, 1.0);
+  p.gyro_bias_walk_rad_s_sqrt_s = degrees(n, "gyro_bias_walk_deg_s_sqrt_s", p.gyro_bias_walk_rad_s_sqrt_s, 0.0, 10.0);
+  p.zupt_noise_mps = n.number("zupt_noise_mps", p.zupt_noise_mps, 1e-6, 10.0);
+  p.zaru = n.boolean("zaru", p.zaru);
+  p.zaru_noise_rad_s = degrees(n, "zaru_noise_deg_s", p.zaru_noise_rad_s, 1e-6, 100.0);
+  p.zaru_max_rate_rad_s = degrees(n, "zaru_max_rate_deg_s", p.zaru_max_rate_rad_s, 0.0, 1000.0);
+  p.saturated_rate_sigma_rad_s = degrees(n, "saturated_rate_sigma_deg_s", p.saturated_rate_sigma_rad_s, 0.0, 10000.0);
+  p.initial_tilt_sigma_rad = degrees(n, "initial_tilt_sigma_deg", p.initial_tilt_sigma_rad, 1e-6, 90.0);
+  p.initial_heading_sigma_rad = degrees(n, "initial_heading_sigma_deg", p.initial_heading_sigma_rad, 1e-6, 180.0);
+  p.initial_accel_bias_sigma_mps2 = n.number("initial_accel_bias_sigma_mps2", p.initial_accel_bias_sigma_mps2, 1e-9, 10.0);
+  p.initial_gyro_bias_sigma_rad_s = degrees(n, "initial_gyro_bias_sigma_deg_s", p.initial_gyro_bias_sigma_rad_s, 1e-9, 100.0);
+  n.reject_unknown_keys();
+}
+}  // namespace
+
+RunConfig run_config_from(const ConfigNode& root) {
+  RunConfig c;
+  c.source = root.file();
+  const long version = root.integer("version", 1, 1, 1);
+  (void)version;
+  if (auto input = root.find_child("input")) {
+    c.sensor_profile = input->text("sensor", "");
+    c.skip_bad_rows = input->boolean("skip_bad_rows", false);
+    input->reject_unknown_keys();
+  }
+  if (auto pdr = root.find_child("pdr")) {
+    if (auto n = pdr->find_child("alignment")) read_alignment(*n, c.pdr.alignment);
+    if (auto n = pdr->find_child("timing")) read_timing(*n, c.pdr.timing);
+    if (auto n = pdr->find_child("detector")) read_detector(*n, c.pdr.detector);
+    if (auto n = pdr->find_child("filter")) read_filter(*n, c.pdr.filter);
+    pdr->reject_unknown_keys();
+  }
+  root.reject_unknown_keys();
+  return c;
+}
+
+RunConfig load_run_config(const std::string& file) { return run_config_from(ConfigNode::load_file(file)); }
+
+}  // namespace pdrnav

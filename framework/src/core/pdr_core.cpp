@@ -1,0 +1,233 @@
+#include "pdrnav/core/pdr_core.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace pdrnav {
+
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+double wrap_pi(double a) { return std::remainder(a, kTwoPi); }
+
+double yaw_enu_of(const Eigen::Quaterniond& q) {
+  const Eigen::Matrix3d r = q.toRotationMatrix();
+  return std::atan2(r(1, 0), r(0, 0));
+}
+
+// Compass heading (clockwise from north) of an ENU yaw (counter-clockwise from east).
+double compass_of(double yaw_enu) {
+  const double h = std::fmod(std::numbers::pi / 2 - yaw_enu, kTwoPi);
+  return h < 0 ? h + kTwoPi : h;
+}
+}  // namespace
+
+PdrCore::PdrCore(const PdrParameters& params)
+    : params_(params),
+      clock_(params.timing),
+      alignment_(params.alignment, params.filter.gravity_mps2 > 0 ? params.filter.gravity_mps2 : 9.80665),
+      filter_(params.filter) {}
+
+PdrStats PdrCore::stats() const {
+  PdrStats s = stats_;
+  s.timing = clock_.stats();
+  s.alignment_restarts = alignment_.restarts();
+  return s;
+}
+
+void PdrCore::start(const AlignmentResult& a) {
+  aligned_ = true;
+  stats_.aligned_at_t = a.t_end;
+  const double g = params_.filter.gravity_mps2 > 0 ? params_.filter.gravity_mps2 : a.gravity_mps2;
+  ins_ = Strapdown(g);
+  NavState s0;
+  s0.q_nb = a.q_nb;
+  ins_.reset(s0);
+  gyro_bias_ = a.gyro_bias;
+  accel_bias_.setZero();
+  const auto& f = params_.filter;
+  filter_.reset(f.initial_tilt_sigma_rad, f.initial_heading_sigma_rad, f.initial_accel_bias_sigma_mps2,
+                f.initial_gyro_bias_sigma_rad_s);
+  clock_.set_nominal_dt(a.nominal_dt_s);
+  const double rate = a.nominal_dt_s > 0 ? 1.0 / a.nominal_dt_s : 100.0;
+  detector_.emplace(params_.detector, rate, g);
+  window_ = detector_->window_samples();
+  override_run_ = static_cast<std::uint32_t>(std::max(1.0, std::round(params_.detector.override_s * rate)));
+  ring_.assign(window_, Pending{});
+  ring_gyro_.assign(2 * window_, Eigen::Vector3d::Zero());
+  ring_accel_.assign(2 * window_, Eigen::Vector3d::Zero());
+  pushed_ = 0;
+  nav_t_ = a.t_end;
+  last_yaw_enu_ = yaw_enu_of(a.q_nb);
+}
+
+bool PdrCore::push(const ImuSample& sample) {
+  ++stats_.samples_in;
+  const double dt = clock_.step(sample);
+  if (dt < 0) return false;
+  if (!aligned_) {
+    if (alignment_.push(sample)) {
+      const AlignmentResult a = alignment_.result();
+      start(a);
+      prev_gyro_ = sample.gyro - gyro_bias_;
+      prev_accel_ = sample.accel;
+    }
+    return false;
+  }
+  const std::size_t slot = pushed_ % window_;
+  ring_[slot] = Pending{sample, dt};
+  ring_gyro_[slot] = ring_gyro_[slot + window_] = sample.gyro - gyro_bias_;
+  ring_accel_[slot] = ring_accel_[slot + window_] = sample.accel - accel_bias_;
+  ++pushed_;
+  if (pushed_ < static_cast<std::uint64_t>(window_)) return false;
+  const std::size_t first = pushed_ % window_;  // oldest sample of the window
+  decision_ = detector_->decide(detector_->statistic(&ring_gyro_[first], &ring_accel_[first], 1));
+  still_run_ = decision_.still ? still_run_ + 1 : 0;
+  if (decision_.still && !in_stance_ && still_run_ < override_run_) decision_.still = velocity_consistent_with_rest();
+  const std::size_t centre = (first + window_ / 2) % window_;
+  return process(ring_[centre], decision_.still);
+}
+
+bool PdrCore::finish() {
+  if (!aligned_ || pushed_ == 0) return false;
+  // The newest window/2 samples never became a window centre: decide them with the last
+  // decision, which is the best causal estimate there is.
+  bool closed = false;
+  const std::uint64_t n = std::min<std::uint64_t>(pushed_, window_);
+  const std::uint64_t undecided = pushed_ < static_cast<std::uint64_t>(window_) ? n : window_ / 2;
+  for (std::uint64_t i = pushed_ - undecided; i < pushed_; ++i) {
+    closed |= process(ring_[i % window_], decision_.still);
+  }
+  if (in_stance_) closed |= close_stance();
+  pushed_ = 0;
+  return closed;
+}
+
+bool PdrCore::velocity_consistent_with_rest() const {
+  const double gate = params_.detector.velocity_gate_chi2;
+  if (gate <= 0) return true;
+  Eigen::Matrix3d s = filter_.covariance().block<3, 3>(ErrorStateFilter::kVel, ErrorStateFilter::kVel);
+  s.diagonal().array() += params_.filter.zupt_noise_mps * params_.filter.zupt_noise_mps;
+  const Eigen::Vector3d& v = ins_.state().v;
+  return v.dot(s.llt().solve(v)) <= gate;
+}
+
+void PdrCore::apply(const ErrorStateFilter::Vector15& dx) {
+  using F = ErrorStateFilter;
+  ins_.correct(dx.segment<3>(F::kPos), dx.segment<3>(F::kVel), dx.segment<3>(F::kAtt));
+  accel_bias_ += dx.segment<3>(F::kAccelBias);
+  gyro_bias_ += dx.segment<3>(F::kGyroBias);
+}
+
+void PdrCore::inflate_for_clipping(const Pending& p) {
+  // A clipped axis under-reports the swing's peak rate by an unknown amount of one sign, so
+  // the rotation it hides grows linearly with the clip's length (not as a random walk): the
+  // attitude variance along that body axis grows to (sigma * duration)^2. Confining it to
+  // the axis matters: the next ZUPT sees the tilt part, and the correlation carries the
+  // correction to the heading part, which no ZUPT could observe on its own.
+  const double sat = params_.filter.gyro_saturation_rad_s;
+  const double s = params_.filter.saturated_rate_sigma_rad_s * p.dt;
+  bool any = false;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(p.s.gyro[i]) < sat) {
+      clip_run_[i] = 0;
+      continue;
+    }
+    any = true;
+    const double n = ++clip_run_[i];
+    filter_.add_attitude_variance(ins_.rotation().col(i), s * s * (2.0 * n - 1.0));
+  }
+  if (any) ++stats_.saturated_samples;
+}
+
+bool PdrCore::process(const Pending& p, bool still) {
+  const Eigen::Vector3d gyro = p.s.gyro - gyro_bias_;
+  const Eigen::Vector3d accel = p.s.accel - accel_bias_;
+  bool closed = false;
+  if (p.dt > 0) {
+    ins_.integrate(prev_gyro_, gyro, prev_accel_, accel, p.dt);
+    filter_.propagate(ins_.rotation(), ins_.specific_force_world(), p.dt);
+    if (params_.filter.gyro_saturation_rad_s > 0) inflate_for_clipping(p);
+    ++stats_.samples_navigated;
+  }
+  nav_t_ = p.s.t;
+  prev_gyro_ = gyro;
+  prev_accel_ = accel;
+
+  if (still) {
+    ++stats_.still_samples;
+    const auto& f = params_.filter;
+    if (f.zaru && gyro.norm() < f.zaru_max_rate_rad_s) {
+      apply(filter_.zero_velocity_and_rate_update(ins_.state().v, gyro));
+    } else {
+      apply(filter_.zero_velocity_update(ins_.state().v));
+    }
+    accumulate_stance(p, gyro, accel);
+  } else if (in_stance_) {
+    closed = close_stance();
+  }
+  return closed;
+}
+
+void PdrCore::accumulate_stance(const Pending& p, const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel) {
+  if (!in_stance_) {
+    in_stance_ = true;
+    stance_n_ = 0;
+    stance_mag_n_ = 0;
+    stance_t0_ = p.s.t;
+    stance_f_.setZero();
+    stance_m_.setZero();
+    stance_wz_ = 0.0;
+  }
+  ++stance_n_;
+  stance_t1_ = p.s.t;
+  stance_f_ += accel;
+  stance_wz_ += gyro.z();
+  if (p.s.has_mag) {
+    stance_m_ += p.s.mag;
+    ++stance_mag_n_;
+  }
+  stance_end_ = ins_.state();
+}
+
+bool PdrCore::close_stance() {
+  in_stance_ = false;
+  if (stance_t1_ - stance_t0_ < params_.detector.min_stance_s) return false;
+
+  Footfall& ff = footfall_;
+  const Eigen::Vector3d previous_position = have_footfall_ ? ff.position : Eigen::Vector3d::Zero();
+  const double previous_t = have_footfall_ ? ff.t : stats_.aligned_at_t;
+  ff.index = stats_.footfalls;
+  ff.t = stance_t1_;
+  ff.stance_start_t = stance_t0_;
+  ff.stance_samples = stance_n_;
+  ff.position = stance_end_.p;
+  ff.velocity = stance_end_.v;
+  ff.attitude = stance_end_.q_nb;
+  ff.step = ff.position - previous_position;
+  const double yaw = yaw_enu_of(stance_end_.q_nb);
+  ff.heading_rad = compass_of(yaw);
+  ff.heading_increment_rad = -wrap_pi(yaw - last_yaw_enu_);
+  last_yaw_enu_ = yaw;
+  ff.dt_since_last = ff.t - previous_t;
+  ff.turn_rate_rad_s = ff.dt_since_last > 0 ? ff.heading_increment_rad / ff.dt_since_last : 0.0;
+  ff.gyro_z_rad_s = stance_wz_ / stance_n_;
+  ff.mean_specific_force = stance_f_ / stance_n_;
+  tilt_from_specific_force(ff.mean_specific_force, ff.accel_roll_rad, ff.accel_pitch_rad);
+  ff.has_mag = stance_mag_n_ > 0;
+  ff.mean_mag = ff.has_mag ? Eigen::Vector3d(stance_m_ / stance_mag_n_) : Eigen::Vector3d::Zero();
+  const auto& p = filter_.covariance();
+  ff.position_covariance = p.block<3, 3>(ErrorStateFilter::kPos, ErrorStateFilter::kPos);
+  ff.heading_variance = p(ErrorStateFilter::kAtt + 2, ErrorStateFilter::kAtt + 2);
+  ff.gyro_bias = gyro_bias_;
+  ff.accel_bias = accel_bias_;
+
+  stats_.distance_m += ff.step.head<2>().norm();
+  ++stats_.footfalls;
+  have_footfall_ = true;
+  return true;
+}
+
+}  // namespace pdrnav

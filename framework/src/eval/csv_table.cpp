@@ -1,0 +1,108 @@
+#include "csv_table.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <system_error>
+
+#include "pdrnav/common/error.hpp"
+
+namespace pdrnav::eval::detail {
+
+namespace {
+
+std::string_view trim(std::string_view s) {
+  const auto first = s.find_first_not_of(" \t");
+  if (first == std::string_view::npos) return {};
+  const auto last = s.find_last_not_of(" \t");
+  return s.substr(first, last - first + 1);
+}
+
+std::vector<std::string> split(std::string_view line) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = line.find(',', start);
+    out.emplace_back(trim(line.substr(start, comma - start)));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+// getline plus Windows line endings.
+bool read_line(std::ifstream& in, std::string& line) {
+  if (!std::getline(in, line)) return false;
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  return true;
+}
+
+}  // namespace
+
+CsvTable::CsvTable(const std::string& path) : path_(path), in_(path) {
+  if (!in_) throw InputError(path_, 0, "cannot open file");
+  std::string line;
+  if (!read_line(in_, line)) throw InputError(path_, 0, "empty file, expected a header line");
+  line_ = 1;
+  if (line.starts_with("\xEF\xBB\xBF")) line.erase(0, 3);  // spreadsheet exports add a BOM
+  if (trim(line).empty()) fail("empty header line");
+  header_ = split(line);
+  for (std::size_t i = 0; i < header_.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (!header_[i].empty() && header_[i] == header_[j]) {
+        fail("duplicate column '" + header_[i] + "'");
+      }
+    }
+  }
+}
+
+std::size_t CsvTable::column(std::string_view name) const {
+  for (std::size_t i = 0; i < header_.size(); ++i) {
+    if (header_[i] == name) return i;
+  }
+  throw InputError(path_, 1, "missing column '" + std::string(name) + "'");
+}
+
+bool CsvTable::next_row() {
+  std::string line;
+  while (read_line(in_, line)) {
+    ++line_;
+    if (trim(line).empty()) continue;
+    cells_ = split(line);
+    if (cells_.size() != header_.size()) {
+      fail(std::to_string(cells_.size()) + " fields, the header has " +
+           std::to_string(header_.size()));
+    }
+    return true;
+  }
+  if (in_.bad()) fail("read error");
+  return false;
+}
+
+double CsvTable::number(std::size_t col) const {
+  const std::string& cell = cells_.at(col);
+  const std::string where = "column '" + header_[col] + "': ";
+  if (cell.empty()) fail(where + "empty cell");
+  std::string_view text = cell;
+  if (text.front() == '+') text.remove_prefix(1);  // from_chars rejects an explicit plus
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec == std::errc::result_out_of_range) fail(where + "'" + cell + "' is out of range");
+  if (ec != std::errc{} || end != text.data() + text.size()) {
+    fail(where + "'" + cell + "' is not a number");
+  }
+  if (!std::isfinite(v)) fail(where + "'" + cell + "' is not a finite number");
+  return v;
+}
+
+long long CsvTable::integer(std::size_t col) const {
+  const double v = number(col);
+  // 2^53: beyond it doubles skip integers, so "integral" would be meaningless.
+  if (v != std::floor(v) || std::fabs(v) > 9007199254740992.0) {
+    fail("column '" + header_[col] + "': '" + cells_.at(col) + "' is not an integer");
+  }
+  return static_cast<long long>(v);
+}
+
+void CsvTable::fail(const std::string& what) const { throw InputError(path_, line_, what); }
+
+}  // namespace pdrnav::eval::detail

@@ -1,0 +1,37 @@
+#include "pdrnav/track/track_builder.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <numbers>
+
+namespace pdrnav {
+
+const TrackPoint& TrackBuilder::add(const Footfall& f, double heading_correction_rad) {
+  const Eigen::Vector3d previous = started_ ? point_.position : Eigen::Vector3d::Zero();
+  Eigen::Vector3d step = f.step;
+  Eigen::Vector3d velocity = f.velocity;
+  if (heading_correction_rad != 0.0) {
+    // A clockwise heading correction is a negative rotation about the ENU up axis.
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(-heading_correction_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    step = r * step;
+    velocity = r * velocity;
+  }
+  point_.index = f.index;
+  point_.t = f.t;
+  point_.position = previous + step;
+  point_.velocity = velocity;
+  point_.pdr_heading_rad = f.heading_rad;
+  const double h = std::fmod(f.heading_rad + heading_correction_rad, 2 * std::numbers::pi);
+  point_.heading_rad = h < 0 ? h + 2 * std::numbers::pi : h;
+  point_.roll_rad = f.accel_roll_rad;
+  point_.pitch_rad = f.accel_pitch_rad;
+  point_.step_length_m = step.head<2>().norm();
+  const Eigen::Matrix2d ph = f.position_covariance.topLeftCorner<2, 2>();
+  point_.sigma_horizontal_m = std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(ph, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff()));
+  point_.sigma_heading_rad = std::sqrt(std::max(0.0, f.heading_variance));
+  distance_m_ += point_.step_length_m;
+  started_ = true;
+  return point_;
+}
+
+}  // namespace pdrnav

@@ -1,0 +1,25 @@
+// pdrnav command-line entry point.
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+#include "pdrnav/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"pdrnav: foot-mounted pedestrian dead reckoning (zero-velocity aided INS)"};
+  app.set_version_flag("--version", std::string(pdrnav::kVersion));
+  app.require_subcommand(1);
+  pdrnav::cli::add_run_command(app);
+  pdrnav::cli::add_evaluate_command(app);
+  pdrnav::cli::add_bench_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "pdrnav: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,107 @@
+// pdrnav run: replay an IMU log through the pipeline and write the track.
+#include <cstdio>
+#include <memory>
+
+#include "commands.hpp"
+#include "pdrnav/common/json_writer.hpp"
+#include "pdrnav/io/sensor_profile_locator.hpp"
+#include "pdrnav/pipeline/run_job.hpp"
+#include "progress_bar.hpp"
+
+namespace pdrnav::cli {
+
+namespace {
+
+struct RunOptions {
+  std::string config, input, sensor, output;
+  bool json = false, skip_bad_rows = false, no_progress = false;
+};
+
+void print_summary(std::FILE* out, const RunRequest& req, const RunSummary& s) {
+  const auto& t = s.pdr.timing;
+  std::fprintf(out, "input      %s (%s)\n", req.input.c_str(), req.profile.name.c_str());
+  std::fprintf(out, "duration   %.1f s, %llu samples\n", s.duration_s, static_cast<unsigned long long>(s.samples));
+  std::fprintf(out, "footfalls  %llu\n", static_cast<unsigned long long>(s.footfalls));
+  std::fprintf(out, "distance   %.2f m\n", s.distance_m);
+  std::fprintf(out, "final      x %.2f m east, y %.2f m north, z %.2f m up; heading %.1f deg\n", s.final_position.x(),
+              s.final_position.y(), s.final_position.z(), s.final_heading_deg);
+  std::fprintf(out, "speed      %.0f samples/s (%.3f s wall)\n", s.samples_per_s, s.wall_s);
+  if (!req.output.empty() && req.output != "-") std::fprintf(out, "track      %s\n", req.output.c_str());
+  if (s.rows_skipped) std::fprintf(out, "warning    %llu bad rows skipped; first: %s\n",
+                                  static_cast<unsigned long long>(s.rows_skipped), s.first_skip_reason.c_str());
+  if (t.duplicate_rows || t.repeated_timestamps || t.gaps || t.time_reversals)
+    std::fprintf(out, "timing     %llu duplicate rows dropped, %llu repeated timestamps, %llu gaps (longest %.1f ms), %llu time reversals\n",
+                static_cast<unsigned long long>(t.duplicate_rows), static_cast<unsigned long long>(t.repeated_timestamps),
+                static_cast<unsigned long long>(t.gaps), 1e3 * t.longest_gap_s,
+                static_cast<unsigned long long>(t.time_reversals));
+  if (s.pdr.saturated_samples)
+    std::fprintf(out, "warning    %llu samples with the gyro at its range limit\n",
+                static_cast<unsigned long long>(s.pdr.saturated_samples));
+  if (s.samples > 0 && s.pdr.samples_navigated == 0)
+    std::fprintf(out, "warning    the sensor was never still for %.2f s: no initial alignment, no track\n",
+                req.config.pdr.alignment.duration_s);
+}
+
+void print_json(std::FILE* out, const RunRequest& req, const RunSummary& s) {
+  const auto& t = s.pdr.timing;
+  JsonWriter w;
+  w.begin_object()
+      .field("input", req.input)
+      .field("sensor", req.profile.name)
+      .field("samples", s.samples)
+      .field("rows_skipped", s.rows_skipped)
+      .field("footfalls", s.footfalls)
+      .field("distance_m", s.distance_m)
+      .field("duration_s", s.duration_s)
+      .field("wall_s", s.wall_s)
+      .field("samples_per_s", s.samples_per_s);
+  w.key("final_position_m").begin_array().value(s.final_position.x()).value(s.final_position.y()).value(s.final_position.z()).end_array();
+  w.field("final_heading_deg", s.final_heading_deg)
+      .field("aligned_at_s", s.pdr.aligned_at_t)
+      .field("still_samples", s.pdr.still_samples)
+      .field("saturated_samples", s.pdr.saturated_samples);
+  w.key("timing")
+      .begin_object()
+      .field("duplicate_rows", t.duplicate_rows)
+      .field("repeated_timestamps", t.repeated_timestamps)
+      .field("gaps", t.gaps)
+      .field("longest_gap_s", t.longest_gap_s)
+      .field("time_reversals", t.time_reversals)
+      .end_object();
+  w.field("track", req.output).end_object();
+  std::fprintf(out, "%s\n", w.str().c_str());
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto opt = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand("run", "Replay an IMU log through the PDR pipeline and write the track");
+  cmd->add_option("--config", opt->config, "Deployment configuration (YAML), e.g. config/pdr-only.yaml")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--input", opt->input, "IMU log: canonical CSV or a sensor's own CSV, optionally .gz")->required();
+  cmd->add_option("--sensor", opt->sensor, "Sensor profile name (config/sensors/NAME.yaml) or path; overrides input.sensor");
+  cmd->add_option("--output", opt->output, "Track CSV to write, one row per footfall ('-' = stdout)")->required();
+  cmd->add_flag("--json", opt->json, "Print the summary as one JSON object");
+  cmd->add_flag("--skip-bad-rows", opt->skip_bad_rows, "Skip malformed rows with a counted warning instead of stopping");
+  cmd->add_flag("--no-progress", opt->no_progress, "Never draw the progress bar");
+  cmd->callback([opt]() {
+    RunRequest req;
+    req.config = load_run_config(opt->config);
+    if (opt->skip_bad_rows) req.config.skip_bad_rows = true;
+    const std::string sensor = opt->sensor.empty() ? req.config.sensor_profile : opt->sensor;
+    req.profile = sensor.empty() || sensor == "canonical"
+                      ? SensorProfile::canonical()
+                      : SensorProfile::load(locate_sensor_profile(sensor, opt->config));
+    req.input = opt->input;
+    req.output = opt->output;
+    ProgressBar bar("pdrnav run", !opt->no_progress);
+    req.progress = [&bar](double f) { bar.update(f); };
+    const RunSummary s = run_pipeline(req);
+    bar.done();
+    // With the track on stdout, the summary goes to stderr.
+    std::FILE* out = opt->output == "-" ? stderr : stdout;
+    (opt->json ? print_json : print_summary)(out, req, s);
+  });
+}
+
+}  // namespace pdrnav::cli
