@@ -18,3 +18,5 @@ mag_unit: gauss        # x 100 uT
 # The device frame is NED style: x forward, y right, z down. At rest the accelerometer reads
 # about 1 g along -z (spread over x and z by the tilt of the shoe mount), so y and z flip.
 axes: [x, -y, -z]
+# This unit's gyro range: the logs clip at about +-8.75 rad/s (500 deg/s) in brisk swings.
+gyro_range_deg_s: 500

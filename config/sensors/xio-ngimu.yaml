@@ -14,3 +14,5 @@ accel_unit: g          # x 9.80665 m/s^2
 # Right-handed and z up: at rest the accelerometer reads +1 g in total with z about +0.83 g.
 # The sensor's x is taken as the toe direction; a yaw offset only rotates the whole track.
 axes: [x, y, z]
+# NGIMU gyro full scale.
+gyro_range_deg_s: 2000

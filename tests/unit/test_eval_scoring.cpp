@@ -70,6 +70,16 @@ TEST(GcpScoring, MirrorIsDetected) {
   EXPECT_NEAR(s.max_m, 0.0, kTol);
 }
 
+TEST(GcpScoring, StraightWalkIsNotCalledMirrored) {
+  std::vector<GcpStride> g;
+  for (int i = 0; i < 10; ++i) g.push_back({i, 1.0 + i, 0.7 * i, 0.0});
+  for (const double deg : {13.0, 37.0, 101.0, -64.0}) {
+    const auto s = score_gcp(track_from(g, deg, false), g);
+    EXPECT_FALSE(s.mirrored) << deg;
+    EXPECT_NEAR(s.rotation_deg, deg, kTol);
+  }
+}
+
 TEST(GcpScoring, RotationIsWrappedToPlusMinus180) {
   const auto g = walk();
   EXPECT_NEAR(score_gcp(track_from(g, 190.0, false), g).rotation_deg, -170.0, kTol);

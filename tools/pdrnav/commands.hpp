@@ -9,5 +9,6 @@ namespace pdrnav::cli {
 void add_run_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
+void add_convert_command(CLI::App& app);
 
 }  // namespace pdrnav::cli

@@ -129,7 +129,8 @@ GcpScore score_gcp(const std::vector<TrackRow>& track, const std::vector<GcpStri
   };
   const Fit direct = fit(false);
   const Fit mirrored = fit(true);
-  score.mirrored = mirrored.mean < direct.mean;
+  // Margin: a straight walk fits both ways equally, and rounding must not call it mirrored.
+  score.mirrored = mirrored.mean < direct.mean - 1e-9;
   const Fit& best = score.mirrored ? mirrored : direct;
   score.rotation_deg = wrap_deg(best.angle * 180.0 / std::numbers::pi);
 

@@ -266,6 +266,8 @@ struct ImuLogReader::Impl {
     for (int k = 0; k < kSlots; ++k) {
       const SensorProfile::Column* c = cols[k];
       if (!c) continue;
+      if (c->index < 0 && c->name.empty())
+        throw ConfigError("sensor profile '" + profile.name + "': no column is set for " + kSlotNames[k]);
       if (c->index >= 0) {
         if (profile.has_header && std::size_t(c->index) >= header_fields)
           fail(header_line, std::string(kSlotNames[k]) + " column index " + std::to_string(c->index) +
@@ -283,7 +285,7 @@ struct ImuLogReader::Impl {
     use_mag = profile.mag.has_value() && !(profile.mag_optional && mag_found == 0);
     if (use_mag) missing.insert(missing.end(), missing_mag.begin(), missing_mag.end());
     if (!missing.empty()) {
-      std::string list, fields;
+      std::string list;
       for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
       bool numeric = true;
       for (const auto& h : header) numeric = numeric && looks_numeric(h);

@@ -8,7 +8,7 @@ namespace pdrnav {
 
 struct AlignmentParameters {
   double duration_s = 0.4;             // stillness needed before navigation starts
-  double max_gyro_rad_s = 0.15;        // |w| above this restarts the alignment window
+  double max_gyro_rad_s = 0.05;        // |w| above this restarts it (a foot creeping at 0.1 rad/s would bias the gyro)
   double max_accel_dev_mps2 = 0.6;     // | |f| - g | above this restarts it
   double initial_heading_deg = 0.0;    // compass heading of body x at the start
 };
@@ -23,11 +23,11 @@ struct DetectorParameters {
   double window_s = 0.025;             // SHOE window (at least 3 samples)
   double sigma_accel_mps2 = 0.01;      // SHOE normalisation (Skog et al. 2010)
   double sigma_gyro_rad_s = 0.1 * std::numbers::pi / 180.0;
-  double threshold = 1.0e7;            // base gamma: the classic fixed threshold
+  double threshold = 2.0e5;            // base gamma: floor of the adaptive one (catches rolling running stances)
   bool adaptive = true;                // raise gamma with the recent gait (causal)
   double adaptive_max_threshold = 1.0e9;
   double adaptive_fraction = 0.3;      // gamma = valley + fraction * (peak - valley), log10 domain
-  double adaptive_horizon_s = 2.0;     // valley/peak memory: about one slow gait cycle
+  double adaptive_horizon_s = 1.0;     // valley/peak memory: about one gait cycle, so a pace change is followed within a stride
   double min_stance_s = 0.03;          // shorter still periods are not footfalls
   // Velocity prior (after Wahlstrom et al. 2019): SHOE cannot tell a foot that coasts through
   // mid-swing without turning from one at rest. A new stance is accepted only while the INS
@@ -40,20 +40,21 @@ struct DetectorParameters {
 
 struct FilterParameters {
   double gravity_mps2 = 9.80665;       // 0: use |f| measured during alignment
-  double accel_noise_mps2 = 0.5;       // inflated over datasheets, as OpenShoe does
+  double accel_noise_mps2 = 0.2;       // inflated over datasheets; larger makes ZUPTs pull stance positions back (short strides)
   double gyro_noise_rad_s = 0.5 * std::numbers::pi / 180.0;
   double accel_bias_walk_mps2_sqrt_s = 1e-4;
   double gyro_bias_walk_rad_s_sqrt_s = 1e-5;
   double zupt_noise_mps = 0.01;
   bool zaru = true;                    // zero angular rate update while still
   double zaru_noise_rad_s = 0.2 * std::numbers::pi / 180.0;
-  double zaru_max_rate_rad_s = 0.2;    // only when the foot barely turns
-  // A clipped gyro loses rotation the filter cannot see. Samples at or above
-  // gyro_saturation_rad_s (from the sensor profile's range; 0: never) add
-  // (saturated_rate_sigma_rad_s * dt)^2 to the attitude variance, so the next ZUPT may
-  // correct the tilt they spoiled and the velocity gate widens accordingly.
+  double zaru_max_rate_rad_s = 0.08;   // only when the foot barely turns (a rolling foot would corrupt the bias)
+  // A clipped gyro loses rotation the filter cannot see. A run of n samples at or above
+  // gyro_saturation_rad_s (from the sensor profile's range; 0: never) on one axis grows the
+  // attitude variance along that body axis to (saturated_rate_sigma_rad_s * n dt)^2 (one
+  // sign of error, so it adds up linearly), letting the next ZUPT correct the tilt and,
+  // through the correlation, the heading that the clip spoiled.
   double gyro_saturation_rad_s = 0.0;
-  double saturated_rate_sigma_rad_s = 3.0;
+  double saturated_rate_sigma_rad_s = 10.0;
   double initial_tilt_sigma_rad = 1.0 * std::numbers::pi / 180.0;
   double initial_heading_sigma_rad = 0.1 * std::numbers::pi / 180.0;
   double initial_accel_bias_sigma_mps2 = 0.05;

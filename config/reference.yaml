@@ -1,0 +1,52 @@
+# pdrnav reference configuration: EVERY key, its meaning, unit and default.
+# Copy the keys you want to change into your own file; absent keys take the default shown.
+# Unknown keys and out-of-range values stop the run with FILE:LINE: key.path: what.
+# Units are in the key names; angles are in degrees here and SI (radians) inside.
+version: 1                       # schema version; only 1 exists
+
+input:
+  sensor: ""                     # sensor profile name (config/sensors/NAME.yaml) or path; "" = canonical CSV.
+                                 # --sensor on the command line overrides it.
+  skip_bad_rows: false           # true: malformed rows are skipped and counted instead of stopping the run
+
+pdr:
+  alignment:                     # coarse alignment at rest before navigation starts
+    duration_s: 0.4              # s of continuous stillness needed (roll, pitch, gyro bias from its mean)
+    max_gyro_deg_s: 2.865        # |gyro| above this restarts the window (0.05 rad/s; a creeping foot must not bias the gyro)
+    max_accel_deviation_mps2: 0.6   # | |f| - g | above this restarts the window, m/s^2
+    initial_heading_deg: 0       # compass heading (clockwise from north) given to body x at the start
+
+  timing:                        # irregular timestamps (see docs/formats.md)
+    max_gap_s: 0.02              # forward steps longer than this are counted as gaps and resynchronise the clock
+    max_step_s: 0.05             # the longest step ever integrated at once (after a gap), s
+    min_dt_fraction: 0.5         # a repeated timestamp with new data advances by this x the nominal dt
+
+  detector:                      # zero-velocity (stance) detector: SHOE/GLRT with an adaptive threshold
+    window_s: 0.025              # SHOE window, s (odd number of samples, at least 3)
+    sigma_accel_mps2: 0.01       # SHOE accelerometer normalisation, m/s^2
+    sigma_gyro_deg_s: 0.1        # SHOE gyro normalisation, deg/s
+    threshold: 2.0e5             # base gamma: the threshold never drops below this (plain SHOE at slow pace)
+    adaptive: true               # raise gamma with the recent gait (causal): one config for every pace
+    adaptive_max_threshold: 1.0e9   # the adaptive gamma never exceeds this
+    adaptive_fraction: 0.3       # gamma = valley + fraction x (peak - valley) of log10 T
+    adaptive_horizon_s: 1.0      # memory of the valley and peak, s (about one gait cycle)
+    min_stance_s: 0.03           # still periods shorter than this make no footfall, s
+    velocity_gate_chi2: 16.0     # a new stance needs v^T (P_vv + R)^-1 v <= this (0 = off); rejects mid-swing coasting
+    velocity_gate_override_s: 0.08  # ... unless the detector insists this long, s
+
+  filter:                        # 15-state error-state EKF [position, velocity, attitude, accel bias, gyro bias]
+    gravity_mps2: 9.80665        # local gravity; 0 = the |f| measured during alignment
+    accel_noise_mps2: 0.2        # accelerometer white noise (inflated over the datasheet), m/s^2
+    gyro_noise_deg_s: 0.5        # gyro white noise (inflated), deg/s
+    accel_bias_walk_mps2_sqrt_s: 1.0e-4   # accelerometer bias random walk, m/s^2/sqrt(s)
+    gyro_bias_walk_deg_s_sqrt_s: 5.7296e-4  # gyro bias random walk, deg/s/sqrt(s) (1e-5 rad/s/sqrt(s))
+    zupt_noise_mps: 0.01         # zero-velocity measurement noise, m/s
+    zaru: true                   # zero angular rate update while still (keeps the gyro bias)
+    zaru_noise_deg_s: 0.2        # its measurement noise, deg/s
+    zaru_max_rate_deg_s: 4.58    # only below this |gyro| (0.08 rad/s): a rolling foot would corrupt the bias
+    saturated_rate_sigma_deg_s: 573   # spread of the rate a clipped gyro hides (10 rad/s), deg/s;
+                                      # the clip level comes from the sensor profile's gyro_range_deg_s
+    initial_tilt_sigma_deg: 1.0  # initial roll/pitch uncertainty, deg
+    initial_heading_sigma_deg: 0.1   # initial heading uncertainty (relative heading), deg
+    initial_accel_bias_sigma_mps2: 0.05  # initial accelerometer bias uncertainty, m/s^2
+    initial_gyro_bias_sigma_deg_s: 0.05  # initial gyro bias uncertainty after alignment, deg/s

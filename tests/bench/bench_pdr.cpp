@@ -1,0 +1,89 @@
+// Throughput of the PDR core (samples in memory) and of the whole pipeline (parsing a 1-hour
+// 200 Hz canonical CSV made by repeating a real walk). Release builds only mean anything.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include "pdrnav/config/run_config.hpp"
+#include "pdrnav/io/imu_csv_writer.hpp"
+#include "pdrnav/io/imu_log_reader.hpp"
+#include "pdrnav/pipeline/run_job.hpp"
+
+namespace {
+
+using namespace pdrnav;
+
+const std::string kWalk = std::string(PDRNAV_TEST_DATA_DIR) + "/lord-3dm-gx5-25/SensorConnectData_32.csv.gz";
+
+SensorProfile lord() { return SensorProfile::load(std::string(PDRNAV_CONFIG_DIR) + "/sensors/lord-3dm-gx5-25.yaml"); }
+
+const std::vector<ImuSample>& walk_samples() {
+  static const std::vector<ImuSample> samples = [] {
+    std::vector<ImuSample> v;
+    ImuLogReader reader(kWalk, lord());
+    ImuSample s;
+    while (reader.next(s)) v.push_back(s);
+    return v;
+  }();
+  return samples;
+}
+
+PdrParameters lord_parameters() {
+  return effective_pdr_parameters(load_run_config(std::string(PDRNAV_CONFIG_DIR) + "/pdr-only.yaml"), lord());
+}
+
+void BM_PdrCore(benchmark::State& state) {
+  const auto& samples = walk_samples();
+  const PdrParameters params = lord_parameters();
+  std::uint64_t footfalls = 0;
+  for (auto _ : state) {
+    PdrCore core(params);
+    for (const auto& s : samples) footfalls += core.push(s);
+    footfalls += core.finish();
+    benchmark::DoNotOptimize(footfalls);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(samples.size()));
+  state.counters["samples_per_s"] = benchmark::Counter(static_cast<double>(samples.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_PdrCore)->Unit(benchmark::kMillisecond);
+
+// The hour-long canonical CSV, written once per process.
+const std::string& hour_csv() {
+  static const std::string path = [] {
+    const std::string p = (std::filesystem::temp_directory_path() / "pdrnav-bench-hour.csv").string();
+    const auto& walk = walk_samples();
+    ImuCsvWriter out(p, true);
+    const double period = walk.back().t - walk.front().t + 0.005;
+    for (int r = 0; r * period < 3600.0; ++r) {
+      for (ImuSample s : walk) {
+        s.t += r * period;
+        out.write(s);
+      }
+    }
+    out.close();
+    return p;
+  }();
+  return path;
+}
+
+void BM_RunPipelineHourCanonicalCsv(benchmark::State& state) {
+  RunRequest req;
+  req.config = load_run_config(std::string(PDRNAV_CONFIG_DIR) + "/pdr-only.yaml");
+  req.input = hour_csv();
+  req.output = (std::filesystem::temp_directory_path() / "pdrnav-bench-hour-track.csv").string();
+  std::uint64_t samples = 0;
+  for (auto _ : state) {
+    const RunSummary s = run_pipeline(req);
+    samples = s.samples;
+    benchmark::DoNotOptimize(s.footfalls);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(samples));
+  state.counters["samples_per_s"] = benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_RunPipelineHourCanonicalCsv)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+}  // namespace
+
+BENCHMARK_MAIN();

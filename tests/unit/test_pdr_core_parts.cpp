@@ -1,0 +1,150 @@
+// Detector, error-state filter and PDR core on synthetic input with known answers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <Eigen/Cholesky>
+#include <random>
+
+#include "pdrnav/core/error_state_filter.hpp"
+#include "pdrnav/core/initial_alignment.hpp"
+#include "pdrnav/core/pdr_core.hpp"
+#include "pdrnav/core/zero_velocity_detector.hpp"
+
+namespace pdrnav {
+namespace {
+
+constexpr double kG = 9.80665;
+
+TEST(ZeroVelocityDetector, StillIsStillAndSwingIsNot) {
+  DetectorParameters p;
+  ZeroVelocityDetector det(p, 200.0, kG);
+  ASSERT_EQ(det.window_samples(), 5);
+  std::vector<Eigen::Vector3d> w(5, Eigen::Vector3d(0.001, -0.001, 0.0005)), a(5, Eigen::Vector3d(0.3, 0.1, 9.8));
+  const double t_still = det.statistic(w.data(), a.data(), 1);
+  EXPECT_LT(t_still, p.threshold);
+  EXPECT_TRUE(det.decide(t_still).still);
+  std::vector<Eigen::Vector3d> ws(5, Eigen::Vector3d(0.5, 4.0, 0.2)), as(5, Eigen::Vector3d(12.0, 1.0, 3.0));
+  const double t_swing = det.statistic(ws.data(), as.data(), 1);
+  EXPECT_GT(t_swing, 10 * p.threshold);
+  EXPECT_FALSE(det.decide(t_swing).still);
+}
+
+TEST(ZeroVelocityDetector, AdaptiveThresholdRisesWithTheGaitButNeverBelowBase) {
+  DetectorParameters p;
+  ZeroVelocityDetector det(p, 200.0, kG);
+  // A brisk gait: stance valleys at 10^6 (above the base gamma), swing peaks at 10^8.
+  double last_gamma = 0;
+  for (int cycle = 0; cycle < 6; ++cycle) {
+    for (int k = 0; k < 160; ++k) {
+      const double log_t = k < 30 ? 6.0 : 8.0;
+      last_gamma = det.decide(std::pow(10.0, log_t)).threshold;
+    }
+  }
+  EXPECT_NEAR(std::log10(last_gamma), 6.0 + p.adaptive_fraction * 2.0, 1e-9);
+  // The valley is detected as still, which the fixed base threshold would miss.
+  EXPECT_TRUE(det.decide(1e6).still);
+  EXPECT_GT(1e6, p.threshold);
+  // Standing still for long: gamma falls back to, but never under, the base.
+  for (int k = 0; k < 1000; ++k) last_gamma = det.decide(10.0).threshold;
+  EXPECT_NEAR(last_gamma, p.threshold, 1e-6 * p.threshold);
+}
+
+TEST(ErrorStateFilter, BlockPropagationEqualsDenseTransition) {
+  FilterParameters fp;
+  ErrorStateFilter f(fp);
+  f.reset(0.02, 0.01, 0.05, 0.001);
+  // Make P dense and generic first.
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Vector3d fn(1.5, -0.7, 10.3);
+  for (int k = 0; k < 50; ++k) f.propagate(r, fn, 0.005);
+  f.zero_velocity_update(Eigen::Vector3d(0.01, 0.02, -0.01));
+  const ErrorStateFilter::Matrix15 p0 = f.covariance();
+  const double dt = 0.005;
+  f.propagate(r, fn, dt);
+
+  ErrorStateFilter::Matrix15 fd = ErrorStateFilter::Matrix15::Identity();
+  Eigen::Matrix3d skew;
+  skew << 0, -fn.z(), fn.y(), fn.z(), 0, -fn.x(), -fn.y(), fn.x(), 0;
+  fd.block<3, 3>(0, 3) = Eigen::Matrix3d::Identity() * dt;
+  fd.block<3, 3>(3, 6) = -skew * dt;
+  fd.block<3, 3>(3, 9) = -r * dt;
+  fd.block<3, 3>(6, 12) = -r * dt;
+  ErrorStateFilter::Matrix15 q = ErrorStateFilter::Matrix15::Zero();
+  q.diagonal().segment<3>(3).setConstant(fp.accel_noise_mps2 * fp.accel_noise_mps2 * dt);
+  q.diagonal().segment<3>(6).setConstant(fp.gyro_noise_rad_s * fp.gyro_noise_rad_s * dt);
+  q.diagonal().segment<3>(9).setConstant(fp.accel_bias_walk_mps2_sqrt_s * fp.accel_bias_walk_mps2_sqrt_s * dt);
+  q.diagonal().segment<3>(12).setConstant(fp.gyro_bias_walk_rad_s_sqrt_s * fp.gyro_bias_walk_rad_s_sqrt_s * dt);
+  const ErrorStateFilter::Matrix15 expected = fd * p0 * fd.transpose() + q;
+  EXPECT_LT((f.covariance() - expected).cwiseAbs().maxCoeff(), 1e-15 + 1e-12 * expected.cwiseAbs().maxCoeff());
+}
+
+TEST(ErrorStateFilter, ZeroVelocityUpdateRemovesVelocityErrorAndShrinksCovariance) {
+  ErrorStateFilter f;
+  f.reset(0.02, 0.01, 0.05, 0.001);
+  for (int k = 0; k < 100; ++k) f.propagate(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, kG), 0.005);
+  const double before = f.covariance().block(3, 3, 3, 3).trace();
+  const Eigen::Vector3d v(0.2, -0.1, 0.05);
+  const auto dx = f.zero_velocity_update(v);
+  // The correction brings the velocity almost exactly to zero (measurement noise 0.01 m/s).
+  EXPECT_LT((v + dx.segment<3>(ErrorStateFilter::kVel)).norm(), 0.01);
+  EXPECT_LT(f.covariance().block(3, 3, 3, 3).trace(), 0.05 * before);
+  // The covariance stays symmetric positive definite.
+  EXPECT_LT((f.covariance() - f.covariance().transpose()).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_EQ(Eigen::LLT<ErrorStateFilter::Matrix15>(f.covariance()).info(), Eigen::Success);
+}
+
+ImuSample still_sample(double t, const Eigen::Quaterniond& q, const Eigen::Vector3d& gyro_bias, std::mt19937& rng) {
+  std::normal_distribution<double> na(0.0, 0.005), nw(0.0, 0.001);
+  ImuSample s;
+  s.t = t;
+  s.accel = q.conjugate() * Eigen::Vector3d(0, 0, kG) + Eigen::Vector3d(na(rng), na(rng), na(rng));
+  s.gyro = gyro_bias + Eigen::Vector3d(nw(rng), nw(rng), nw(rng));
+  return s;
+}
+
+TEST(PdrCore, StandingStillDoesNotDriftAndLearnsTheGyroBias) {
+  std::mt19937 rng(7);
+  const Eigen::Quaterniond q = quaternion_from_euler(0.2, -0.5, 0.3);
+  const Eigen::Vector3d bias(0.004, -0.003, 0.002);
+  PdrCore core;
+  for (int k = 0; k < 200 * 60; ++k) core.push(still_sample(k * 0.005, q, bias, rng));
+  core.finish();
+  EXPECT_TRUE(core.aligned());
+  EXPECT_LT(core.state().p.norm(), 0.01);
+  EXPECT_LT((core.gyro_bias() - bias).norm(), 0.001);
+  // Standing still is one long stance: at most one footfall when it closes at the end.
+  EXPECT_LE(core.stats().footfalls, 1u);
+  EXPECT_GT(core.stats().still_samples, 11000u);
+}
+
+TEST(PdrCore, IrregularTimestampsAreCountedNeverFatal) {
+  std::mt19937 rng(3);
+  const Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  PdrCore core;
+  double t = 0;
+  ImuSample prev;
+  for (int k = 0; k < 4000; ++k) {
+    ImuSample s = still_sample(t, q, Eigen::Vector3d::Zero(), rng);
+    if (k % 500 == 100) s = prev;                              // duplicate row
+    if (k % 500 == 200) s.t = prev.t;                          // repeated timestamp, new data
+    if (k % 500 == 300) s.t = prev.t - 0.01;                   // time going backwards
+    if (k % 500 == 400) s.t += 0.015;                          // a 20 ms step (inside the allowed gap)
+    if (k == 3000) s.t += 2.0;                                 // a 2 s gap
+    core.push(s);
+    if (s.t > prev.t || k == 0) prev = s;
+    t = std::max(t, s.t) + 0.005;
+  }
+  core.finish();
+  const auto st = core.stats();
+  EXPECT_EQ(st.timing.duplicate_rows, 8u);
+  EXPECT_EQ(st.timing.repeated_timestamps, 8u);
+  EXPECT_EQ(st.timing.time_reversals, 8u);
+  EXPECT_GE(st.timing.gaps, 1u);
+  EXPECT_GE(st.timing.longest_gap_s, 2.0);
+  EXPECT_TRUE(core.state().p.allFinite());
+  EXPECT_LT(core.state().p.norm(), 0.05);
+}
+
+}  // namespace
+}  // namespace pdrnav
