@@ -67,11 +67,13 @@ void ErrorStateFilter::add_attitude_variance(const Eigen::Vector3d& axis_world, 
   p_.block<3, 3>(kAtt, kAtt).noalias() += variance_rad2 * axis_world * axis_world.transpose();
 }
 
-ErrorStateFilter::Vector15 ErrorStateFilter::zero_velocity_update(const Eigen::Vector3d& v_estimated) {
+ErrorStateFilter::Vector15 ErrorStateFilter::zero_velocity_update(const Eigen::Vector3d& v_estimated,
+                                                                 double velocity_sigma_mps) {
+  const double sv = velocity_sigma_mps > 0 ? velocity_sigma_mps : params_.zupt_noise_mps;
   // H selects dv: P H^T is a block column of P and H P H^T a diagonal block.
   const Eigen::Matrix<double, 15, 3> pht = p_.middleCols<3>(kVel);
   Eigen::Matrix3d s = p_.block<3, 3>(kVel, kVel);
-  s.diagonal().array() += params_.zupt_noise_mps * params_.zupt_noise_mps;
+  s.diagonal().array() += sv * sv;
   const Eigen::Matrix<double, 3, 15> kt = s.llt().solve(pht.transpose());
   const Vector15 dx = kt.transpose() * (-v_estimated);
   p_.noalias() -= kt.transpose() * pht.transpose();
@@ -80,7 +82,8 @@ ErrorStateFilter::Vector15 ErrorStateFilter::zero_velocity_update(const Eigen::V
 }
 
 ErrorStateFilter::Vector15 ErrorStateFilter::zero_velocity_and_rate_update(
-    const Eigen::Vector3d& v_estimated, const Eigen::Vector3d& gyro_residual) {
+    const Eigen::Vector3d& v_estimated, const Eigen::Vector3d& gyro_residual, double velocity_sigma_mps) {
+  const double sv = velocity_sigma_mps > 0 ? velocity_sigma_mps : params_.zupt_noise_mps;
   // H = [0 I 0 0 0; 0 0 0 0 I]; z = [-v; w_measured - b_estimated] (the residual rate is the
   // gyro bias error when the foot does not turn).
   Eigen::Matrix<double, 15, 6> pht;
@@ -91,7 +94,7 @@ ErrorStateFilter::Vector15 ErrorStateFilter::zero_velocity_and_rate_update(
   s.topRightCorner<3, 3>() = p_.block<3, 3>(kVel, kGyroBias);
   s.bottomLeftCorner<3, 3>() = p_.block<3, 3>(kGyroBias, kVel);
   s.bottomRightCorner<3, 3>() = p_.block<3, 3>(kGyroBias, kGyroBias);
-  const double rv = params_.zupt_noise_mps * params_.zupt_noise_mps;
+  const double rv = sv * sv;
   const double rw = params_.zaru_noise_rad_s * params_.zaru_noise_rad_s;
   s.diagonal() += (Eigen::Matrix<double, 6, 1>() << rv, rv, rv, rw, rw, rw).finished();
   Eigen::Matrix<double, 6, 1> z;

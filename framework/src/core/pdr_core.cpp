@@ -159,10 +159,12 @@ bool PdrCore::process(const Pending& p, bool still) {
   if (still) {
     ++stats_.still_samples;
     const auto& f = params_.filter;
-    if (f.zaru && gyro.norm() < f.zaru_max_rate_rad_s) {
-      apply(filter_.zero_velocity_and_rate_update(ins_.state().v, gyro));
+    const double w = gyro.norm();
+    const double sv = f.zupt_noise_mps + f.zupt_lever_arm_m * w;
+    if (f.zaru && w < f.zaru_max_rate_rad_s) {
+      apply(filter_.zero_velocity_and_rate_update(ins_.state().v, gyro, sv));
     } else {
-      apply(filter_.zero_velocity_update(ins_.state().v));
+      apply(filter_.zero_velocity_update(ins_.state().v, sv));
     }
     accumulate_stance(p, gyro, accel);
   } else if (in_stance_) {

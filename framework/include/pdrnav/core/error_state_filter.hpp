@@ -29,10 +29,12 @@ class ErrorStateFilter {
   // Adds variance along one world axis (unit vector) of the attitude error.
   void add_attitude_variance(const Eigen::Vector3d& axis_world, double variance_rad2);
   // Zero-velocity update: z = 0 - v_estimated. Returns the error-state correction.
-  Vector15 zero_velocity_update(const Eigen::Vector3d& v_estimated);
+  // velocity_sigma_mps <= 0 uses the configured zupt_noise_mps.
+  Vector15 zero_velocity_update(const Eigen::Vector3d& v_estimated, double velocity_sigma_mps = 0.0);
   // Zero-velocity plus zero-angular-rate update: the gyro reads its own bias while still.
   Vector15 zero_velocity_and_rate_update(const Eigen::Vector3d& v_estimated,
-                                         const Eigen::Vector3d& gyro_residual);
+                                         const Eigen::Vector3d& gyro_residual,
+                                         double velocity_sigma_mps = 0.0);
 
   const Matrix15& covariance() const { return p_; }
 

@@ -45,6 +45,10 @@ struct FilterParameters {
   double accel_bias_walk_mps2_sqrt_s = 1e-4;
   double gyro_bias_walk_rad_s_sqrt_s = 1e-5;
   double zupt_noise_mps = 0.01;
+  // A rolling foot is not at rest: the sensor sits r away from the heel/toe pivot and moves
+  // at |w x r|. The ZUPT noise grows by this lever arm times |w|, so the heel-strike and
+  // toe-off ends of a stance do not pull the stride short.
+  double zupt_lever_arm_m = 0.0;
   bool zaru = true;                    // zero angular rate update while still
   double zaru_noise_rad_s = 0.2 * std::numbers::pi / 180.0;
   double zaru_max_rate_rad_s = 0.08;   // only when the foot barely turns (a rolling foot would corrupt the bias)
