@@ -13,7 +13,7 @@ namespace pdrnav::cli {
 namespace {
 
 struct RunOptions {
-  std::string config, input, sensor, output;
+  std::string config, input, sensor, output, context;
   bool json = false, skip_bad_rows = false, no_progress = false;
 };
 
@@ -34,6 +34,13 @@ void print_summary(std::FILE* out, const RunRequest& req, const RunSummary& s) {
                 static_cast<unsigned long long>(t.duplicate_rows), static_cast<unsigned long long>(t.repeated_timestamps),
                 static_cast<unsigned long long>(t.gaps), 1e3 * t.longest_gap_s,
                 static_cast<unsigned long long>(t.time_reversals));
+  if (!s.aids.empty() || s.context_switches) {
+    std::string names;
+    for (const auto& a : s.aids) names += (names.empty() ? "" : ", ") + a;
+    std::fprintf(out, "aiding     %s; %llu context switches; heading aided at %llu footfalls\n",
+                 names.empty() ? "no instances" : names.c_str(), static_cast<unsigned long long>(s.context_switches),
+                 static_cast<unsigned long long>(s.aided_footfalls));
+  }
   if (s.pdr.saturated_samples)
     std::fprintf(out, "warning    %llu samples with the gyro at its range limit\n",
                 static_cast<unsigned long long>(s.pdr.saturated_samples));
@@ -68,6 +75,10 @@ void print_json(std::FILE* out, const RunRequest& req, const RunSummary& s) {
       .field("longest_gap_s", t.longest_gap_s)
       .field("time_reversals", t.time_reversals)
       .end_object();
+  w.key("aids").begin_array();
+  for (const auto& a : s.aids) w.value(a);
+  w.end_array();
+  w.field("context_switches", s.context_switches).field("aided_footfalls", s.aided_footfalls);
   w.field("track", req.output).end_object();
   std::fprintf(out, "%s\n", w.str().c_str());
 }
@@ -81,6 +92,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--input", opt->input, "IMU log: canonical CSV or a sensor's own CSV, optionally .gz")->required();
   cmd->add_option("--sensor", opt->sensor, "Sensor profile name (config/sensors/NAME.yaml) or path; overrides input.sensor");
   cmd->add_option("--output", opt->output, "Track CSV to write, one row per footfall ('-' = stdout)")->required();
+  cmd->add_option("--context", opt->context,
+                  "Context timeline for a replay: TIME:CONTEXT,... in s from the first sample, e.g. 0:outdoor,600:indoor");
   cmd->add_flag("--json", opt->json, "Print the summary as one JSON object");
   cmd->add_flag("--skip-bad-rows", opt->skip_bad_rows, "Skip malformed rows with a counted warning instead of stopping");
   cmd->add_flag("--no-progress", opt->no_progress, "Never draw the progress bar");
@@ -94,6 +107,7 @@ void add_run_command(CLI::App& app) {
                       : SensorProfile::load(locate_sensor_profile(sensor, opt->config));
     req.input = opt->input;
     req.output = opt->output;
+    req.context_timeline = opt->context;
     ProgressBar bar("pdrnav run", !opt->no_progress);
     req.progress = [&bar](double f) { bar.update(f); };
     const RunSummary s = run_pipeline(req);

@@ -66,6 +66,27 @@ void read_filter(const ConfigNode& n, FilterParameters& p) {
   p.initial_gyro_bias_sigma_rad_s = degrees(n, "initial_gyro_bias_sigma_deg_s", p.initial_gyro_bias_sigma_rad_s, 1e-9, 100.0);
   n.reject_unknown_keys();
 }
+void read_contexts(const ConfigNode& n, const std::optional<ConfigNode>& aiding, ContextConfig& c) {
+  c.initial = n.text("initial", c.initial);
+  c.hysteresis_s = n.number("hysteresis_s", c.hysteresis_s, 0.0, 3600.0);
+  c.min_dwell_s = n.number("min_dwell_s", c.min_dwell_s, 0.0, 3600.0);
+  std::optional<ConfigNode> instances;
+  if (aiding && aiding->has("instances")) instances = aiding->child("instances");
+  if (auto active = n.find_child("active")) {
+    if (!active->is_map()) active->fail("", "expected a mapping: context -> [instance, ...]");
+    for (const std::string& context : active->keys()) {
+      std::vector<std::string> names = active->texts(context);
+      for (const auto& name : names)
+        if (!instances || !instances->has(name))
+          active->fail(context, "instance '" + name + "' is not defined under aiding.instances");
+      c.active[context] = std::move(names);
+    }
+  }
+  ContextConfig probe = c;
+  probe.initial = "unknown";
+  if (!ContextManager(probe).knows(c.initial)) n.fail("initial", "unknown context '" + c.initial + "'");
+  n.reject_unknown_keys();
+}
 }  // namespace
 
 RunConfig run_config_from(const ConfigNode& root) {
@@ -85,6 +106,8 @@ RunConfig run_config_from(const ConfigNode& root) {
     if (auto n = pdr->find_child("filter")) read_filter(*n, c.pdr.filter);
     pdr->reject_unknown_keys();
   }
+  c.aiding = root.find_child("aiding");
+  if (auto contexts = root.find_child("contexts")) read_contexts(*contexts, c.aiding, c.contexts);
   root.reject_unknown_keys();
   return c;
 }

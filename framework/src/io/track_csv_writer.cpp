@@ -14,7 +14,7 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 }
 
 const char* TrackCsvWriter::header() {
-  return "t,x,y,z,heading_deg,vx,vy,vz,roll_deg,pitch_deg,step_m,sigma_xy_m,sigma_heading_deg,pdr_heading_deg,source";
+  return "t,x,y,z,heading_deg,vx,vy,vz,roll_deg,pitch_deg,step_m,sigma_xy_m,sigma_heading_deg,pdr_heading_deg,source,context";
 }
 
 TrackCsvWriter::TrackCsvWriter(const std::string& path) : path_(path) {
@@ -37,10 +37,10 @@ TrackCsvWriter::~TrackCsvWriter() {
 }
 
 void TrackCsvWriter::write(const TrackPoint& p) {
-  std::fprintf(file_, "%.4f,%.4f,%.4f,%.4f,%.3f,%.4f,%.4f,%.4f,%.3f,%.3f,%.4f,%.4f,%.4f,%.3f,%s\n", p.t,
+  std::fprintf(file_, "%.4f,%.4f,%.4f,%.4f,%.3f,%.4f,%.4f,%.4f,%.3f,%.3f,%.4f,%.4f,%.4f,%.3f,%s,%s\n", p.t,
                p.position.x(), p.position.y(), p.position.z(), p.heading_rad * kRadToDeg, p.velocity.x(),
                p.velocity.y(), p.velocity.z(), p.roll_rad * kRadToDeg, p.pitch_rad * kRadToDeg, p.step_length_m,
-               p.sigma_horizontal_m, p.sigma_heading_rad * kRadToDeg, p.pdr_heading_rad * kRadToDeg, p.source.c_str());
+               p.sigma_horizontal_m, p.sigma_heading_rad * kRadToDeg, p.pdr_heading_rad * kRadToDeg, p.source.c_str(), p.context.c_str());
   // A footfall is about once a second: flushing every few rows costs nothing and keeps a
   // live file readable (tail -f) and complete up to the last stride if the process dies.
   if (++rows_ % 16 == 0) flush();

@@ -6,7 +6,8 @@
 
 namespace pdrnav {
 
-const TrackPoint& TrackBuilder::add(const Footfall& f, double heading_correction_rad) {
+const TrackPoint& TrackBuilder::add(const Footfall& f, double heading_correction_rad, double heading_variance,
+                                    const std::string& source, const std::string& context) {
   const Eigen::Vector3d previous = started_ ? point_.position : Eigen::Vector3d::Zero();
   Eigen::Vector3d step = f.step;
   Eigen::Vector3d velocity = f.velocity;
@@ -28,7 +29,9 @@ const TrackPoint& TrackBuilder::add(const Footfall& f, double heading_correction
   point_.step_length_m = step.head<2>().norm();
   const Eigen::Matrix2d ph = f.position_covariance.topLeftCorner<2, 2>();
   point_.sigma_horizontal_m = std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(ph, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff()));
-  point_.sigma_heading_rad = std::sqrt(std::max(0.0, f.heading_variance));
+  point_.sigma_heading_rad = std::sqrt(std::max(0.0, heading_variance < 0 ? f.heading_variance : heading_variance));
+  point_.source = source;
+  point_.context = context;
   distance_m_ += point_.step_length_m;
   started_ = true;
   return point_;

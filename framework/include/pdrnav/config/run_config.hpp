@@ -2,7 +2,10 @@
 // The deployment configuration of a run: which sensor, how to treat bad rows, and every
 // tuning value of the PDR core. config/reference.yaml documents each key; this file is the
 // one place that maps YAML keys (with units in their names) to the SI parameter structs.
+#include <optional>
 #include <string>
+
+#include "pdrnav/aiding/context_manager.hpp"
 
 #include "pdrnav/config/config_node.hpp"
 #include "pdrnav/core/pdr_parameters.hpp"
@@ -14,6 +17,10 @@ struct RunConfig {
   std::string sensor_profile;  // input.sensor: a profile name or path ("" = canonical CSV)
   bool skip_bad_rows = false;  // input.skip_bad_rows
   PdrParameters pdr;
+  // aiding: heading-aiding instances (validated by the plugin loader, which owns that schema).
+  std::optional<ConfigNode> aiding;
+  // contexts: which instances are active in which environment context.
+  ContextConfig contexts;
 };
 
 // Reads and validates a run configuration; unknown keys and bad values throw ConfigError.

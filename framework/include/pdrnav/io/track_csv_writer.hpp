@@ -1,6 +1,6 @@
 #pragma once
 // Writes the track CSV: one row per footfall, header
-//   t,x,y,z,heading_deg,vx,vy,vz,roll_deg,pitch_deg,step_m,sigma_xy_m,sigma_heading_deg,pdr_heading_deg,source
+//   t,x,y,z,heading_deg,vx,vy,vz,roll_deg,pitch_deg,step_m,sigma_xy_m,sigma_heading_deg,pdr_heading_deg,source,context
 // x east, y north, z up (m from the start); headings in compass degrees clockwise from north.
 // Rows are flushed as they go out in blocks, and always on close or destruction, so an error
 // later in the input never loses what was already written.

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "pdrnav/config/run_config.hpp"
 #include "pdrnav/core/pdr_core.hpp"
@@ -18,6 +19,10 @@ struct RunRequest {
   RunConfig config;
   // Called now and then with the fraction of the input read (0..1).
   std::function<void(double)> progress;
+  // Context commands for a replay, "0:outdoor,600:indoor,..." (s from the first sample).
+  std::string context_timeline;
+  // Where plugin log lines and load warnings go (empty: stderr).
+  std::function<void(const std::string&)> warn;
 };
 
 struct RunSummary {
@@ -32,6 +37,10 @@ struct RunSummary {
   Eigen::Vector3d final_position = Eigen::Vector3d::Zero();
   double final_heading_deg = 0.0;
   PdrStats pdr;
+  std::uint64_t context_switches = 0;
+  std::uint64_t aided_footfalls = 0;     // footfalls whose heading an aid set
+  std::uint64_t samples_not_passed = 0;  // samples beyond the per-stride buffer for aids
+  std::vector<std::string> aids;         // loaded instance names
 };
 
 // Runs the whole pipeline. Errors in the input throw InputError after the track rows written

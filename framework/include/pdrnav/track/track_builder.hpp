@@ -2,6 +2,8 @@
 // Turns footfalls into the fused track. Without heading aiding the fused heading is the PDR
 // heading and positions are the PDR core's; heading-aiding modules (later) add a correction
 // that rotates each step vector about the vertical.
+#include <string>
+
 #include "pdrnav/core/footfall.hpp"
 #include "pdrnav/track/track_point.hpp"
 
@@ -9,8 +11,10 @@ namespace pdrnav {
 
 class TrackBuilder {
  public:
-  // The point for this footfall with the current heading correction (rad, clockwise).
-  const TrackPoint& add(const Footfall& f, double heading_correction_rad = 0.0);
+  // The point for this footfall with the current heading correction (rad, clockwise), the
+  // variance of the fused heading (< 0: the PDR core's own) and who set it.
+  const TrackPoint& add(const Footfall& f, double heading_correction_rad = 0.0, double heading_variance = -1.0,
+                        const std::string& source = "pdr", const std::string& context = "");
   const TrackPoint& last() const { return point_; }
   double distance_m() const { return distance_m_; }
 

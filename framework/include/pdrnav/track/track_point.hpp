@@ -17,7 +17,8 @@ struct TrackPoint {
   double step_length_m = 0.0;      // horizontal
   double sigma_horizontal_m = 0.0; // sqrt of the largest horizontal position variance
   double sigma_heading_rad = 0.0;
-  std::string source = "pdr";      // who decided the heading
+  std::string source = "pdr";      // who decided the heading: "pdr" or an aiding instance
+  std::string context;             // environment context at this footfall ("" without aiding)
 };
 
 }  // namespace pdrnav

@@ -1,0 +1,53 @@
+#pragma once
+// Fuses the PDR heading with the heading-aiding instances: every instance sees every
+// footfall (inactive ones in shadow mode, e.g. to keep calibrating), but only the output of
+// the context's active instances is applied:
+//   fused heading = PDR heading + correction,
+// with the correction taken from the first active instance that speaks (absolute heading:
+// correction = heading - PDR heading; heading correction: as given) and held while none
+// does. At a context switch the newly active instances are seeded with the current fused
+// heading and its variance, so the track has no jump.
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "pdrnav/aiding/context_manager.hpp"
+#include "pdrnav/aiding/heading_aid.hpp"
+
+namespace pdrnav {
+
+struct FusedHeading {
+  double heading_rad = 0.0;      // compass, clockwise from north, [0, 2pi)
+  double correction_rad = 0.0;   // added to the PDR heading, wrapped to (-pi, pi]
+  double variance_rad2 = 0.0;
+  std::string source = "pdr";    // instance that set the correction ("pdr": none yet)
+  std::string context;
+  bool switched = false;         // the context changed at this footfall
+};
+
+class HeadingFusion {
+ public:
+  HeadingFusion(std::vector<std::unique_ptr<HeadingAid>> aids, ContextManager contexts);
+
+  ContextManager& contexts() { return contexts_; }
+  const std::vector<std::unique_ptr<HeadingAid>>& aids() const { return aids_; }
+  // The outputs of every instance at the last footfall, in the order of aids().
+  const std::vector<HeadingOutput>& last_outputs() const { return outputs_; }
+
+  const FusedHeading& on_footfall(const Footfall& f, std::span<const ImuSample> samples);
+  const FusedHeading& current() const { return fused_; }
+
+ private:
+  HeadingAid* find(const std::string& instance) const;
+  void activate_current(double fused_heading, double variance);
+
+  std::vector<std::unique_ptr<HeadingAid>> aids_;
+  ContextManager contexts_;
+  std::vector<HeadingOutput> outputs_;
+  FusedHeading fused_;
+  double correction_variance_ = 0.0;         // heading variance when the correction was set
+  double pdr_variance_at_correction_ = 0.0;  // the PDR heading variance at that moment
+};
+
+}  // namespace pdrnav
