@@ -31,8 +31,7 @@ void add_bench_command(CLI::App& app) {
     RunRequest req;
     req.config = load_run_config(opt->config);
     const std::string sensor = opt->sensor.empty() ? req.config.sensor_profile : opt->sensor;
-    req.profile = sensor.empty() || sensor == "canonical" ? SensorProfile::canonical()
-                                                           : SensorProfile::load(locate_sensor_profile(sensor, opt->config));
+    req.profile = load_sensor_profile(sensor, opt->config);
     req.input = opt->input;
     // Whole pipeline once (parsing included, no track file).
     const RunSummary whole = run_pipeline(req);

@@ -27,9 +27,7 @@ void add_convert_command(CLI::App& app) {
   cmd->add_option("--repeat", opt->repeat, "Write the log this many times back to back, times continuing")
       ->check(CLI::Range(1, 100000));
   cmd->callback([opt]() {
-    const SensorProfile profile = opt->sensor.empty() || opt->sensor == "canonical"
-                                      ? SensorProfile::canonical()
-                                      : SensorProfile::load(locate_sensor_profile(opt->sensor));
+    const SensorProfile profile = load_sensor_profile(opt->sensor);
     std::unique_ptr<ImuCsvWriter> out;
     ProgressBar bar("pdrnav convert");
     double offset = 0.0, dt = 0.0;

@@ -102,9 +102,7 @@ void add_run_command(CLI::App& app) {
     req.config = load_run_config(opt->config);
     if (opt->skip_bad_rows) req.config.skip_bad_rows = true;
     const std::string sensor = opt->sensor.empty() ? req.config.sensor_profile : opt->sensor;
-    req.profile = sensor.empty() || sensor == "canonical"
-                      ? SensorProfile::canonical()
-                      : SensorProfile::load(locate_sensor_profile(sensor, opt->config));
+    req.profile = load_sensor_profile(sensor, opt->config);
     req.input = opt->input;
     req.output = opt->output;
     req.context_timeline = opt->context;

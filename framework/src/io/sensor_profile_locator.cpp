@@ -35,4 +35,9 @@ std::string locate_sensor_profile(const std::string& name_or_path, const std::st
   throw ConfigError("sensor profile '" + name_or_path + "' not found (looked in: " + looked + ")");
 }
 
+SensorProfile load_sensor_profile(const std::string& name_or_path, const std::string& config_file) {
+  if (name_or_path.empty() || name_or_path == "canonical") return SensorProfile::canonical();
+  return SensorProfile::load(locate_sensor_profile(name_or_path, config_file));
+}
+
 }  // namespace pdrnav

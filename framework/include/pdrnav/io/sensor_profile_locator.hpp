@@ -5,9 +5,13 @@
 // config/sensors (for running from a build tree).
 #include <string>
 
+#include "pdrnav/io/sensor_profile.hpp"
+
 namespace pdrnav {
 
 // Returns the path of the profile; throws ConfigError listing where it looked.
 std::string locate_sensor_profile(const std::string& name_or_path, const std::string& config_file = "");
+// The profile itself: "" or "canonical" is the canonical CSV, anything else is located and loaded.
+SensorProfile load_sensor_profile(const std::string& name_or_path, const std::string& config_file = "");
 
 }  // namespace pdrnav
