@@ -41,6 +41,7 @@ pdr:
     accel_bias_walk_mps2_sqrt_s: 1.0e-4   # accelerometer bias random walk, m/s^2/sqrt(s)
     gyro_bias_walk_deg_s_sqrt_s: 5.7296e-4  # gyro bias random walk, deg/s/sqrt(s) (1e-5 rad/s/sqrt(s))
     zupt_noise_mps: 0.01         # zero-velocity measurement noise, m/s
+    zupt_lever_arm_m: 0.1        # ZUPT noise grows by this x |gyro| (m/s per rad/s): a rolling foot moves at |w x r|, r = sensor to heel/toe pivot, m
     zaru: true                   # zero angular rate update while still (keeps the gyro bias)
     zaru_noise_deg_s: 0.2        # its measurement noise, deg/s
     zaru_max_rate_deg_s: 4.58    # only below this |gyro| (0.08 rad/s): a rolling foot would corrupt the bias

@@ -39,8 +39,8 @@ TEST_P(LordWalkAccuracy, StridePositionsAgainstGroundControlPoints) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Lord, LordWalkAccuracy,
-                         ::testing::Values(LordWalk{31, 0.9, 2.5}, LordWalk{32, 0.6, 1.2}, LordWalk{33, 1.5, 3.0},
-                                           LordWalk{34, 1.4, 2.4}, LordWalk{35, 1.0, 1.8}),
+                         ::testing::Values(LordWalk{31, 0.7, 2.1}, LordWalk{32, 0.5, 0.9}, LordWalk{33, 1.25, 3.0},
+                                           LordWalk{34, 1.1, 2.2}, LordWalk{35, 0.75, 1.3}),
                          [](const auto& info) { return "walk" + std::to_string(info.param.number); });
 
 struct LoopWalk {
@@ -63,8 +63,8 @@ TEST_P(XioLoopClosure, FootReturnsToTheStart) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Xio, XioLoopClosure,
-                         ::testing::Values(LoopWalk{"xio-ngimu/short_walk.csv.gz", 0.7},
-                                           LoopWalk{"xio-ngimu/long_walk.csv.gz", 0.85}),
+                         ::testing::Values(LoopWalk{"xio-ngimu/short_walk.csv.gz", 0.5},
+                                           LoopWalk{"xio-ngimu/long_walk.csv.gz", 0.75}),
                          [](const auto& info) { return std::string(info.index == 0 ? "short" : "long"); });
 
 TEST(OpenShoe820Hz, FigureEightReturnsNearItsStart) {

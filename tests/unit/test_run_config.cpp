@@ -35,6 +35,7 @@ TEST(RunConfig, ReferenceFileMatchesBuiltInDefaults) {
   EXPECT_TRUE(near(c.pdr.filter.accel_bias_walk_mps2_sqrt_s, d.filter.accel_bias_walk_mps2_sqrt_s));
   EXPECT_TRUE(near(c.pdr.filter.gyro_bias_walk_rad_s_sqrt_s, d.filter.gyro_bias_walk_rad_s_sqrt_s));
   EXPECT_TRUE(near(c.pdr.filter.zupt_noise_mps, d.filter.zupt_noise_mps));
+  EXPECT_TRUE(near(c.pdr.filter.zupt_lever_arm_m, d.filter.zupt_lever_arm_m));
   EXPECT_EQ(c.pdr.filter.zaru, d.filter.zaru);
   EXPECT_TRUE(near(c.pdr.filter.zaru_noise_rad_s, d.filter.zaru_noise_rad_s));
   EXPECT_TRUE(near(c.pdr.filter.zaru_max_rate_rad_s, d.filter.zaru_max_rate_rad_s));

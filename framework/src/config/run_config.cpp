@@ -56,6 +56,7 @@ void read_filter(const ConfigNode& n, FilterParameters& p) {
   p.accel_bias_walk_mps2_sqrt_s = n.number("accel_bias_walk_mps2_sqrt_s", p.accel_bias_walk_mps2_sqrt_s, 0.0, 1.0);
   p.gyro_bias_walk_rad_s_sqrt_s = degrees(n, "gyro_bias_walk_deg_s_sqrt_s", p.gyro_bias_walk_rad_s_sqrt_s, 0.0, 10.0);
   p.zupt_noise_mps = n.number("zupt_noise_mps", p.zupt_noise_mps, 1e-6, 10.0);
+  p.zupt_lever_arm_m = n.number("zupt_lever_arm_m", p.zupt_lever_arm_m, 0.0, 2.0);
   p.zaru = n.boolean("zaru", p.zaru);
   p.zaru_noise_rad_s = degrees(n, "zaru_noise_deg_s", p.zaru_noise_rad_s, 1e-6, 100.0);
   p.zaru_max_rate_rad_s = degrees(n, "zaru_max_rate_deg_s", p.zaru_max_rate_rad_s, 0.0, 1000.0);

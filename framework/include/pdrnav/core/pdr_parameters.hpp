@@ -48,7 +48,7 @@ struct FilterParameters {
   // A rolling foot is not at rest: the sensor sits r away from the heel/toe pivot and moves
   // at |w x r|. The ZUPT noise grows by this lever arm times |w|, so the heel-strike and
   // toe-off ends of a stance do not pull the stride short.
-  double zupt_lever_arm_m = 0.0;
+  double zupt_lever_arm_m = 0.1;
   bool zaru = true;                    // zero angular rate update while still
   double zaru_noise_rad_s = 0.2 * std::numbers::pi / 180.0;
   double zaru_max_rate_rad_s = 0.08;   // only when the foot barely turns (a rolling foot would corrupt the bias)
