@@ -25,11 +25,32 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(CLI11 REQUIRED)
+# GeographicLib ships only a find module on Debian (variables, no target): wrap it here, at
+# the top, so the (static) framework's link dependency resolves in every subdirectory.
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
+if(NOT TARGET GeographicLib::GeographicLib)
+  add_library(GeographicLib::GeographicLib INTERFACE IMPORTED)
+  set_target_properties(GeographicLib::GeographicLib PROPERTIES
+    INTERFACE_INCLUDE_DIRECTORIES "${GeographicLib_INCLUDE_DIRS}"
+    INTERFACE_LINK_LIBRARIES "${GeographicLib_LIBRARIES}")
+endif()
 
 include(GNUInstallDirs)
 
+# Heading-aiding plugins: built into the build tree's plugin dir (found by a pdrnav run from
+# the build tree) and installed into lib/pdrnav/plugins.
+set(PDRNAV_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/pdrnav/plugins)
+set(PDRNAV_BUILD_PLUGIN_DIR ${CMAKE_BINARY_DIR}/lib/pdrnav/plugins)
+# ABI fixtures (deliberately broken libraries) stay out of every search path.
+set(PDRNAV_BUILD_FIXTURE_DIR ${CMAKE_BINARY_DIR}/lib/pdrnav/abi-fixtures)
+
+add_subdirectory(framework/sdk)
 add_subdirectory(framework)
 add_subdirectory(tools)
+add_subdirectory(plugins)
+
+install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pdrnav/config)
 
 if(PDRNAV_BUILD_TESTS)
   enable_testing()

@@ -36,13 +36,15 @@ pdr:
 
   filter:                        # 15-state error-state EKF [position, velocity, attitude, accel bias, gyro bias]
     gravity_mps2: 9.80665        # local gravity; 0 = the |f| measured during alignment
-    accel_noise_mps2: 0.2        # accelerometer white noise (inflated over the datasheet), m/s^2
+    accel_noise_mps2: 0.1        # accelerometer white noise (inflated over the datasheet), m/s^2
     gyro_noise_deg_s: 0.5        # gyro white noise (inflated), deg/s
     accel_bias_walk_mps2_sqrt_s: 1.0e-4   # accelerometer bias random walk, m/s^2/sqrt(s)
     gyro_bias_walk_deg_s_sqrt_s: 5.7296e-4  # gyro bias random walk, deg/s/sqrt(s) (1e-5 rad/s/sqrt(s))
     zupt_noise_mps: 0.01         # zero-velocity measurement noise, m/s
-    zupt_lever_arm_m: 0.1        # ZUPT noise grows by this x |gyro| (m/s per rad/s): a rolling foot moves at |w x r|, r = sensor to heel/toe pivot, m
+    zupt_lever_arm_m: 0.15       # ZUPT noise grows by this x |gyro| (m/s per rad/s): a rolling foot moves at |w x r|, r = sensor to heel/toe pivot, m
     zaru: true                   # zero angular rate update while still (keeps the gyro bias)
+    zaru_min_stance_s: 1.5       # ZARU only in rests: the one after the alignment and stances at least this long, s
+                                 # (a walking stance wobbles at 0.01-0.05 rad/s, which a ZARU would learn as bias)
     zaru_noise_deg_s: 0.2        # its measurement noise, deg/s
     zaru_max_rate_deg_s: 4.58    # only below this |gyro| (0.08 rad/s): a rolling foot would corrupt the bias
     saturated_rate_sigma_deg_s: 573   # spread of the rate a clipped gyro hides (10 rad/s), deg/s;
@@ -51,3 +53,28 @@ pdr:
     initial_heading_sigma_deg: 0.1   # initial heading uncertainty (relative heading), deg
     initial_accel_bias_sigma_mps2: 0.05  # initial accelerometer bias uncertainty, m/s^2
     initial_gyro_bias_sigma_deg_s: 0.05  # initial gyro bias uncertainty after alignment, deg/s
+
+# Heading aiding (plugins). Commented out here so this file stays a PDR-only config; see
+# config/examples/context-switch.yaml for a working one and docs/plugin-guide.md.
+#
+# aiding:
+#   plugin_path: [plugins/lib]   # extra plugin folders (relative to this file), searched before
+#                                # $PDRNAV_PLUGIN_PATH, <exe>/../lib/pdrnav/plugins, the build tree
+#                                # and the installed lib/pdrnav/plugins
+#   instances:                   # instance name -> definition; all are created at start-up
+#     mag:
+#       type: magnetometer       # plugin name: library pdrnav_<type, - as _>.so on the search path
+#       library: ""              # or an explicit .so path instead of the type lookup
+#       optional: false          # true: if it fails to load or create, warn and run without it
+#       params: {}               # the instance's own parameters (the plugin documents them;
+#                                # keys the plugin does not read are errors)
+#
+# contexts:
+#   initial: unknown             # context at the start: outdoor | indoor | tunnel | unknown | any name below
+#   active:                      # context -> instances applied there, in priority order (the first
+#     outdoor: [mag]             # that speaks wins). Without this map every instance is active
+#     tunnel: [mag]              # in every context.
+#     indoor: []
+#   hysteresis_s: 5.0            # an automatic context proposal must persist this long, s
+#   min_dwell_s: 10.0            # no automatic switch within this time of the last one, s
+#                                # (commands, e.g. --context 0:outdoor,600:indoor, apply at once)

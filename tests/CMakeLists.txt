@@ -22,6 +22,28 @@ endfunction()
 
 pdrnav_test_binary(unit)
 pdrnav_test_binary(integration)
+pdrnav_test_binary(abi)
+
+# Plugin ABI tests: they load the test plugins and the broken fixtures from the build tree.
+if(TARGET pdrnav_abi_tests)
+  target_compile_definitions(pdrnav_abi_tests PRIVATE
+    PDRNAV_PLUGIN_DIR="${PDRNAV_BUILD_PLUGIN_DIR}"
+    PDRNAV_FIXTURE_DIR="${PDRNAV_BUILD_FIXTURE_DIR}")
+  add_dependencies(pdrnav_abi_tests pdrnav_test_plugins)
+endif()
+
+# The installed SDK is enough to build a plugin out of tree, and the installed pdrnav runs it.
+add_test(NAME abi.out_of_tree_example
+  COMMAND ${CMAKE_COMMAND}
+    -DPDRNAV_BUILD_DIR=${CMAKE_BINARY_DIR}
+    -DPDRNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/out_of_tree
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -DC_COMPILER=${CMAKE_C_COMPILER}
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -DWALK=${PDRNAV_TEST_DATA_DIR}/lord-3dm-gx5-25/SensorConnectData_32.csv.gz
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/abi/out_of_tree.cmake)
+set_tests_properties(abi.out_of_tree_example PROPERTIES TIMEOUT 120 LABELS "abi;out_of_tree")
 
 if(PDRNAV_BUILD_BENCHMARKS)
   add_subdirectory(bench)

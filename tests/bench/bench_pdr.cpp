@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <vector>
 
+#include "pdrnav/aiding/heading_aid_loader.hpp"
+#include "pdrnav/aiding/heading_fusion.hpp"
 #include "pdrnav/config/run_config.hpp"
 #include "pdrnav/io/imu_csv_writer.hpp"
 #include "pdrnav/io/imu_log_reader.hpp"
@@ -83,6 +85,34 @@ void BM_RunPipelineHourCanonicalCsv(benchmark::State& state) {
   state.counters["samples_per_s"] = benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_RunPipelineHourCanonicalCsv)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+// The host's cost per footfall with two plugins loaded (null and fixed-offset, both through
+// the C ABI): footfall -> POD conversion, two plugin calls, output checks, fusion. A stride's
+// 200 raw samples are handed over as they are in a real run.
+void BM_HeadingHostTwoPluginsPerFootfall(benchmark::State& state) {
+  const ConfigNode cfg = ConfigNode::parse(
+      "aiding:\n  instances:\n    quiet: {type: \"null\"}\n"
+      "    offset: {type: fixed-offset, params: {offset_deg: 2.0, sigma_deg: 1.0}}\n",
+      "bench.yaml");
+  std::vector<std::string> warnings;
+  auto aids = load_heading_aids(cfg.child("aiding"), "", {}, warnings);
+  ContextConfig contexts;
+  contexts.initial = "outdoor";
+  contexts.active["outdoor"] = {"offset", "quiet"};
+  HeadingFusion fusion(std::move(aids), ContextManager(contexts));
+  const auto& walk = walk_samples();
+  const std::span<const ImuSample> stride(walk.data(), 200);
+  Footfall f;
+  f.step = Eigen::Vector3d(0.3, 0.6, 0.0);
+  for (auto _ : state) {
+    f.t += 1.0;
+    ++f.index;
+    f.heading_rad = std::fmod(f.heading_rad + 0.01, 6.28);
+    benchmark::DoNotOptimize(fusion.on_footfall(f, stride).heading_rad);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_HeadingHostTwoPluginsPerFootfall);
 
 }  // namespace
 

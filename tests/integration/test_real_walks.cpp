@@ -39,8 +39,10 @@ TEST_P(LordWalkAccuracy, StridePositionsAgainstGroundControlPoints) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Lord, LordWalkAccuracy,
-                         ::testing::Values(LordWalk{31, 0.7, 2.1}, LordWalk{32, 0.5, 0.9}, LordWalk{33, 1.25, 3.0},
-                                           LordWalk{34, 1.1, 2.2}, LordWalk{35, 0.75, 1.3}),
+                         // 32 was 0.5/0.9 with a ZARU in every stance; that ZARU put 33 at 1.13/2.97
+                         // (bias learnt from turning stances), so 32 now sits inside the 1 %/2 % goal.
+                         ::testing::Values(LordWalk{31, 0.6, 2.1}, LordWalk{32, 0.8, 1.95}, LordWalk{33, 0.9, 1.85},
+                                           LordWalk{34, 1.0, 1.75}, LordWalk{35, 0.7, 1.25}),
                          [](const auto& info) { return "walk" + std::to_string(info.param.number); });
 
 struct LoopWalk {
@@ -63,8 +65,8 @@ TEST_P(XioLoopClosure, FootReturnsToTheStart) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Xio, XioLoopClosure,
-                         ::testing::Values(LoopWalk{"xio-ngimu/short_walk.csv.gz", 0.5},
-                                           LoopWalk{"xio-ngimu/long_walk.csv.gz", 0.75}),
+                         ::testing::Values(LoopWalk{"xio-ngimu/short_walk.csv.gz", 0.35},
+                                           LoopWalk{"xio-ngimu/long_walk.csv.gz", 0.65}),
                          [](const auto& info) { return std::string(info.index == 0 ? "short" : "long"); });
 
 TEST(OpenShoe820Hz, FigureEightReturnsNearItsStart) {
@@ -74,7 +76,7 @@ TEST(OpenShoe820Hz, FigureEightReturnsNearItsStart) {
               loop.end_to_start_m, loop.end_to_start_pct);
   // Upstream's figure-eight is about 8 m x 29 m; no truth is published beyond "ends near the start".
   EXPECT_GT(loop.distance_m, 20.0);
-  EXPECT_LT(loop.end_to_start_m, 1.0);
+  EXPECT_LT(loop.end_to_start_m, 0.6);
 }
 
 }  // namespace

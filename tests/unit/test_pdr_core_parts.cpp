@@ -118,6 +118,35 @@ TEST(PdrCore, StandingStillDoesNotDriftAndLearnsTheGyroBias) {
   EXPECT_GT(core.stats().still_samples, 11000u);
 }
 
+// A stride stance that turns slowly must not teach the ZARU a bias; a walker who stops for
+// longer than zaru_min_stance_s must (a gyro bias drifts with temperature over a mission).
+TEST(PdrCore, ZaruLearnsInRestsNotInStrideStances) {
+  const Eigen::Vector3d bias(0.0, 0.0, 0.002);
+  std::mt19937 rng(11);
+  PdrCore core;
+  const Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  double t = 0;
+  auto still = [&](int n, const Eigen::Vector3d& b, double extra_rate_z) {
+    for (int k = 0; k < n; ++k, t += 0.005) {
+      ImuSample s = still_sample(t, q, b, rng);
+      s.gyro.z() += extra_rate_z;
+      core.push(s);
+    }
+  };
+  auto spin = [&](const Eigen::Vector3d& b) { still(60, b, 3.0); };  // closes the stance
+  still(400, bias, 0.0);
+  spin(bias);
+  // A 0.5 s stance turning at 0.01 rad/s (a slow pivot): the bias stays.
+  still(100, bias, 0.01);
+  spin(bias);
+  EXPECT_NEAR(core.gyro_bias().z(), bias.z(), 0.0005);
+  // A 20 s stop after the bias has drifted by 0.004 rad/s: the bias follows.
+  const Eigen::Vector3d drifted = bias + Eigen::Vector3d(0, 0, 0.004);
+  still(4000, drifted, 0.0);
+  EXPECT_NEAR(core.gyro_bias().z(), drifted.z(), 0.0005);
+  EXPECT_EQ(core.stats().footfalls, 2u);
+}
+
 TEST(PdrCore, IrregularTimestampsAreCountedNeverFatal) {
   std::mt19937 rng(3);
   const Eigen::Quaterniond q = Eigen::Quaterniond::Identity();

@@ -37,6 +37,7 @@ TEST(RunConfig, ReferenceFileMatchesBuiltInDefaults) {
   EXPECT_TRUE(near(c.pdr.filter.zupt_noise_mps, d.filter.zupt_noise_mps));
   EXPECT_TRUE(near(c.pdr.filter.zupt_lever_arm_m, d.filter.zupt_lever_arm_m));
   EXPECT_EQ(c.pdr.filter.zaru, d.filter.zaru);
+  EXPECT_TRUE(near(c.pdr.filter.zaru_min_stance_s, d.filter.zaru_min_stance_s));
   EXPECT_TRUE(near(c.pdr.filter.zaru_noise_rad_s, d.filter.zaru_noise_rad_s));
   EXPECT_TRUE(near(c.pdr.filter.zaru_max_rate_rad_s, d.filter.zaru_max_rate_rad_s));
   EXPECT_TRUE(near(c.pdr.filter.saturated_rate_sigma_rad_s, d.filter.saturated_rate_sigma_rad_s));

@@ -10,5 +10,7 @@ void add_run_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
+void add_plugins_command(CLI::App& app);
+void add_igrf_command(CLI::App& app);
 
 }  // namespace pdrnav::cli

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <stdexcept>
 
 namespace pdrnav {
 
@@ -18,9 +17,9 @@ double wrap_2pi(double a) {
 
 HeadingFusion::HeadingFusion(std::vector<std::unique_ptr<HeadingAid>> aids, ContextManager contexts)
     : aids_(std::move(aids)), contexts_(std::move(contexts)), outputs_(aids_.size()) {
+  // Names without an instance belong to optional instances that failed to load (the loader
+  // warned); the config layer has already checked that every name is defined.
   fused_.context = contexts_.current();
-  for (const auto& name : contexts_.active_instances())
-    if (!find(name)) throw std::invalid_argument("context '" + fused_.context + "' names unknown instance '" + name + "'");
   for (const auto& aid : aids_) aid->set_active(false);
   activate_current(0.0, 0.0);
 }

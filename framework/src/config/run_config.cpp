@@ -58,6 +58,7 @@ void read_filter(const ConfigNode& n, FilterParameters& p) {
   p.zupt_noise_mps = n.number("zupt_noise_mps", p.zupt_noise_mps, 1e-6, 10.0);
   p.zupt_lever_arm_m = n.number("zupt_lever_arm_m", p.zupt_lever_arm_m, 0.0, 2.0);
   p.zaru = n.boolean("zaru", p.zaru);
+  p.zaru_min_stance_s = n.number("zaru_min_stance_s", p.zaru_min_stance_s, 0.0, 3600.0);
   p.zaru_noise_rad_s = degrees(n, "zaru_noise_deg_s", p.zaru_noise_rad_s, 1e-6, 100.0);
   p.zaru_max_rate_rad_s = degrees(n, "zaru_max_rate_deg_s", p.zaru_max_rate_rad_s, 0.0, 1000.0);
   p.saturated_rate_sigma_rad_s = degrees(n, "saturated_rate_sigma_deg_s", p.saturated_rate_sigma_rad_s, 0.0, 10000.0);
@@ -109,6 +110,12 @@ RunConfig run_config_from(const ConfigNode& root) {
   }
   c.aiding = root.find_child("aiding");
   if (auto contexts = root.find_child("contexts")) read_contexts(*contexts, c.aiding, c.contexts);
+  // Without a contexts.active map every instance is active everywhere, in the order written,
+  // so a deployment with one aid needs no context section at all.
+  if (c.contexts.active.empty() && c.aiding && c.aiding->has("instances")) {
+    const std::vector<std::string> all = c.aiding->child("instances").keys();
+    for (const auto& context : ContextManager(c.contexts).contexts()) c.contexts.active[context] = all;
+  }
   root.reject_unknown_keys();
   return c;
 }

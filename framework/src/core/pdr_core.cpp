@@ -161,7 +161,9 @@ bool PdrCore::process(const Pending& p, bool still) {
     const auto& f = params_.filter;
     const double w = gyro.norm();
     const double sv = f.zupt_noise_mps + f.zupt_lever_arm_m * w;
-    if (f.zaru && w < f.zaru_max_rate_rad_s) {
+    const bool rest = stats_.footfalls == 0 || (in_stance_ && p.s.t - stance_t0_ >= f.zaru_min_stance_s);
+    const bool zaru = f.zaru && rest;
+    if (zaru && w < f.zaru_max_rate_rad_s) {
       apply(filter_.zero_velocity_and_rate_update(ins_.state().v, gyro, sv));
     } else {
       apply(filter_.zero_velocity_update(ins_.state().v, sv));

@@ -1,14 +1,50 @@
 #include "pdrnav/pipeline/run_job.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <numbers>
 
+#include "pdrnav/aiding/heading_aid_loader.hpp"
+#include "pdrnav/aiding/heading_fusion.hpp"
 #include "pdrnav/io/track_csv_writer.hpp"
 #include "pdrnav/track/track_builder.hpp"
 
 namespace pdrnav {
+
+namespace {
+// Raw samples handed to the aids per stride; a stride longer than this (a minute at 1 kHz)
+// passes only its first samples, which are counted.
+constexpr std::size_t kMaxStrideSamples = 65536;
+
+std::unique_ptr<HeadingFusion> make_heading_fusion(const RunRequest& request, RunSummary& summary) {
+  const RunConfig& c = request.config;
+  if (!c.aiding && c.contexts.active.empty() && request.context_timeline.empty()) return nullptr;
+  auto warn = [&request](const std::string& line) {
+    if (request.warn) {
+      request.warn(line);
+    } else {
+      std::fprintf(stderr, "pdrnav: warning: %s\n", line.c_str());
+    }
+  };
+  std::vector<std::unique_ptr<HeadingAid>> aids;
+  if (c.aiding) {
+    std::vector<std::string> warnings;
+    PluginLogSink sink = [&warn](PluginLogLevel level, const std::string& instance, const std::string& message) {
+      if (level >= PluginLogLevel::warning) warn(instance + ": " + message);
+    };
+    aids = load_heading_aids(*c.aiding, c.source, sink, warnings);
+    c.aiding->reject_unknown_keys();
+    for (const auto& w : warnings) warn(w);
+  }
+  for (const auto& a : aids) summary.aids.push_back(a->instance_name());
+  ContextManager contexts(c.contexts);
+  auto fusion = std::make_unique<HeadingFusion>(std::move(aids), std::move(contexts));
+  return fusion;
+}
+}  // namespace
 
 PdrParameters effective_pdr_parameters(const RunConfig& config, const SensorProfile& profile) {
   PdrParameters p = config.pdr;
@@ -19,18 +55,35 @@ PdrParameters effective_pdr_parameters(const RunConfig& config, const SensorProf
 
 RunSummary run_pipeline(const RunRequest& request) {
   const auto t0 = std::chrono::steady_clock::now();
+  RunSummary summary;
   ImuLogReaderOptions options;
   options.skip_bad_rows = request.config.skip_bad_rows;
   ImuLogReader reader(request.input, request.profile, options);
   PdrCore core(effective_pdr_parameters(request.config, request.profile));
+  std::unique_ptr<HeadingFusion> fusion = make_heading_fusion(request, summary);
+  std::vector<ContextCommand> timeline;
+  if (!request.context_timeline.empty()) timeline = parse_context_timeline(request.context_timeline);
   TrackBuilder track;
   std::unique_ptr<TrackCsvWriter> writer;
   if (!request.output.empty()) writer = std::make_unique<TrackCsvWriter>(request.output);
 
-  RunSummary summary;
+  std::vector<ImuSample> stride;  // raw samples since the previous footfall, for the aids
+  if (fusion) stride.reserve(4096);
   auto emit = [&](const Footfall& f) {
-    const TrackPoint& p = track.add(f);
-    if (writer) writer->write(p);
+    const TrackPoint* p = nullptr;
+    if (fusion) {
+      // The core lags the input by half a detector window: samples after the footfall
+      // already belong to the next stride.
+      const auto cut = std::find_if(stride.begin(), stride.end(), [&f](const ImuSample& x) { return x.t > f.t; });
+      const FusedHeading& h = fusion->on_footfall(f, std::span<const ImuSample>(stride.data(), cut - stride.begin()));
+      summary.context_switches += h.switched;
+      summary.aided_footfalls += h.source != "pdr";
+      p = &track.add(f, h.correction_rad, h.variance_rad2, h.source, h.context);
+      stride.erase(stride.begin(), cut);
+    } else {
+      p = &track.add(f);
+    }
+    if (writer) writer->write(*p);
   };
 
   ImuSample s;
@@ -38,9 +91,19 @@ RunSummary run_pipeline(const RunRequest& request) {
   std::uint64_t n = 0;
   const double total = static_cast<double>(std::max<std::uint64_t>(reader.bytes_total(), 1));
   while (reader.next(s)) {
-    if (n == 0) first_t = s.t;
+    if (n == 0) {
+      first_t = s.t;
+      if (fusion && !timeline.empty()) fusion->contexts().set_timeline(timeline, first_t);
+    }
     last_t = s.t;
     ++n;
+    if (fusion) {
+      if (stride.size() < kMaxStrideSamples) {
+        stride.push_back(s);
+      } else {
+        ++summary.samples_not_passed;
+      }
+    }
     if (core.push(s)) emit(core.footfall());
     if (request.progress && (n & 0xFFFF) == 0) request.progress(static_cast<double>(reader.bytes_consumed()) / total);
   }

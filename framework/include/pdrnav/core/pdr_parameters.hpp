@@ -40,7 +40,7 @@ struct DetectorParameters {
 
 struct FilterParameters {
   double gravity_mps2 = 9.80665;       // 0: use |f| measured during alignment
-  double accel_noise_mps2 = 0.2;       // inflated over datasheets; larger makes ZUPTs pull stance positions back (short strides)
+  double accel_noise_mps2 = 0.1;       // inflated over datasheets; larger makes ZUPTs pull stance positions back (short strides)
   double gyro_noise_rad_s = 0.5 * std::numbers::pi / 180.0;
   double accel_bias_walk_mps2_sqrt_s = 1e-4;
   double gyro_bias_walk_rad_s_sqrt_s = 1e-5;
@@ -48,8 +48,16 @@ struct FilterParameters {
   // A rolling foot is not at rest: the sensor sits r away from the heel/toe pivot and moves
   // at |w x r|. The ZUPT noise grows by this lever arm times |w|, so the heel-strike and
   // toe-off ends of a stance do not pull the stride short.
-  double zupt_lever_arm_m = 0.1;
+  double zupt_lever_arm_m = 0.15;
   bool zaru = true;                    // zero angular rate update while still
+  // A walking foot's stance is never still to the ZARU's noise: it wobbles at 0.01-0.05
+  // rad/s and at turns its rate passes through zero, so a ZARU there learns the wobble as
+  // bias (several degrees of heading on a return leg). The rest that continues the initial
+  // alignment is the one stance known to be a rest, and its ZARU is what repairs an
+  // alignment made on a settling foot (the ZUPT's tilt coupling tells creep from bias).
+  // ... so the ZARU runs only in rests: the one that continues the alignment, and any stance
+  // that has lasted zaru_min_stance_s (a walker who stops). Stride stances are shorter.
+  double zaru_min_stance_s = 1.5;
   double zaru_noise_rad_s = 0.2 * std::numbers::pi / 180.0;
   double zaru_max_rate_rad_s = 0.08;   // only when the foot barely turns (a rolling foot would corrupt the bias)
   // A clipped gyro loses rotation the filter cannot see. A run of n samples at or above

@@ -1,0 +1,39 @@
+#pragma once
+// Creates every heading-aiding instance a configuration declares. Schema of the `aiding`
+// section (relative paths are relative to the config file's directory):
+//
+//   aiding:
+//     plugin_path: [some/dir]     # optional; searched before $PDRNAV_PLUGIN_PATH
+//     instances:                  # map: instance name -> definition, in document order
+//       mag:                      # instance name: letters, digits, '_', '-', '.'
+//         type: magnetometer      # plugin name: library pdrnav_<type, '-' as '_'>.so on the
+//                                 #   search path (see PluginSearchPath)
+//         library: path/to/x.so   # optional explicit file instead of the type lookup (with
+//                                 #   type too, the library must declare that name)
+//         optional: false         # true: a load/create failure is a warning, not an error
+//         params: { ... }         # the instance's own parameters (read by the plugin; keys
+//                                 #   it did not read by the end of create are rejected)
+//
+// Errors: a malformed definition or an unknown key (in a definition or in params) throws
+// ConfigError "FILE:LINE: key.path: what", optional or not. A library that cannot be found
+// or loaded, or a create that fails, throws PluginError "FILE:LINE: heading aid 'NAME': why",
+// or for an optional instance appends that line to `warnings` (and logs it) and goes on.
+//
+// Only `plugin_path` and `instances` are read from the section: the caller owns any other
+// keys of `aiding` and calls reject_unknown_keys() on it once it has read its own.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pdrnav/aiding/heading_aid.hpp"
+#include "pdrnav/aiding/plugin_log_sink.hpp"
+#include "pdrnav/config/config_node.hpp"
+
+namespace pdrnav {
+
+// config_file: the file the section came from ("" = aiding_section.file()), for relative paths.
+std::vector<std::unique_ptr<HeadingAid>> load_heading_aids(const ConfigNode& aiding_section,
+                                                           const std::string& config_file, PluginLogSink log,
+                                                           std::vector<std::string>& warnings);
+
+}  // namespace pdrnav

@@ -1,0 +1,240 @@
+/* pdrnav heading-aiding plugin ABI, version 1.0. Pure C (C99 and C++).
+ *
+ * A plugin is a shared library exporting exactly one symbol, pdrnav_plugin_entry(), which
+ * returns a static descriptor. The host checks the descriptor's ABI version and size, then
+ * calls create() once per configured instance, handing in a table of host services.
+ * docs/plugin-guide.md describes the lifecycle; this header is the contract.
+ *
+ * Units and frames are pdrnav's (docs/conventions.md): SI; world ENU, origin at the start
+ * point; body FLU; attitude q_nb (body -> world). Headings are compass radians, clockwise
+ * from north; heading increments and rates of turn are clockwise-positive.
+ *
+ * Versioning
+ *  - The host accepts a plugin when its major equals the host's and its minor is not newer.
+ *  - A minor may only append: new fields at the end of a struct, new services at the end of
+ *    the host table, new flags, new enum values the plugin may ignore. Every extensible
+ *    struct starts with struct_size: the writer sets it to the size it knows, the reader
+ *    never touches bytes beyond it (pdrnav_has_field() below tests that).
+ *  - Anything else (removing, reordering, changing a type or a meaning) needs a new major.
+ *  - Frozen forever: the entry point's name and signature, and the first three fields of
+ *    the descriptor (struct_size, abi_major, abi_minor), so any host can read any version.
+ *
+ * Memory
+ *  - The descriptor and every string it points to are static in the plugin and must stay
+ *    valid while the library is loaded.
+ *  - Inputs (footfall, samples, host table) are owned by the host. Footfall and samples
+ *    are valid only during the call; the host table and strings it returns stay valid until
+ *    destroy() returns. Never keep a pointer into an input past the call.
+ *  - The output struct is host-owned, zeroed by the host before each call; the plugin fills
+ *    it in place (fixed arrays, no allocation crosses the boundary).
+ *  - The instance is owned by the plugin: create() allocates it, destroy() frees it.
+ */
+#ifndef PDRNAV_SDK_PLUGIN_ABI_H
+#define PDRNAV_SDK_PLUGIN_ABI_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#define PDRNAV_ABI_MAJOR 1
+#define PDRNAV_ABI_MINOR 0
+
+/* The one exported symbol. */
+#define PDRNAV_PLUGIN_ENTRY_NAME "pdrnav_plugin_entry"
+
+#if defined(__GNUC__)
+#define PDRNAV_PLUGIN_EXPORT __attribute__((visibility("default")))
+#else
+#define PDRNAV_PLUGIN_EXPORT
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* True when a struct written with size struct_size contains the whole of field f. */
+#define pdrnav_has_field(ptr, type, f) \
+  ((ptr)->struct_size >= offsetof(type, f) + sizeof(((const type*)0)->f))
+
+/* Return codes of the calls. On an error, log why (host->log at PDRNAV_LOG_ERROR) first:
+ * the host puts the last error message into the exception it raises. */
+#define PDRNAV_OK 0
+#define PDRNAV_ERROR 1
+
+/* Log levels. */
+#define PDRNAV_LOG_TRACE 0
+#define PDRNAV_LOG_DEBUG 1
+#define PDRNAV_LOG_INFO 2
+#define PDRNAV_LOG_WARNING 3
+#define PDRNAV_LOG_ERROR 4
+
+/* Results of the config services. */
+#define PDRNAV_CONFIG_FOUND 0
+#define PDRNAV_CONFIG_ABSENT 1     /* key not in the instance's params (or null) */
+#define PDRNAV_CONFIG_WRONG_TYPE 2 /* present but not of the asked type; the host keeps the
+                                      FILE:LINE message for its error report */
+
+/* Output kinds. */
+#define PDRNAV_OUTPUT_NONE 0               /* nothing to say at this footfall */
+#define PDRNAV_OUTPUT_ABSOLUTE_HEADING 1   /* heading_rad is a compass heading */
+#define PDRNAV_OUTPUT_HEADING_CORRECTION 2 /* heading_rad is added to the PDR heading */
+
+/* Output flags. Bits 0-15 are defined here (new ones only in a minor); bits 16-31 are the
+ * plugin's own and are passed through for logging. */
+#define PDRNAV_FLAG_DISTURBED (1u << 0)     /* the reference is disturbed (e.g. magnetic) */
+#define PDRNAV_FLAG_CALIBRATING (1u << 1)   /* still learning; output may be none */
+#define PDRNAV_FLAG_NOT_READY (1u << 2)     /* not initialised yet (no seed, no fix) */
+#define PDRNAV_FLAG_DEGRADED (1u << 3)      /* usable but worse than nominal */
+#define PDRNAV_FLAG_REJECTED (1u << 4)      /* a measurement was rejected as an outlier */
+#define PDRNAV_FLAG_PLUGIN_FIRST (1u << 16) /* first plugin-private bit */
+
+#define PDRNAV_STATUS_SIZE 128    /* bytes, including the terminating NUL */
+#define PDRNAV_MAX_VALUES 16      /* named numbers per output */
+#define PDRNAV_VALUE_NAME_SIZE 32 /* bytes, including the terminating NUL */
+
+/* Opaque plugin instance. */
+typedef struct pdrnav_instance pdrnav_instance;
+
+/* Services the host hands to create(). Every function takes host_context as its first
+ * argument. Call them only from inside a call the host made (create, seed, set_active,
+ * on_footfall, destroy), on that thread. Services added in a later minor are appended
+ * under a comment naming that minor: test pdrnav_has_field() before calling one. */
+typedef struct pdrnav_host_services {
+  uint32_t struct_size;
+  uint32_t abi_major; /* the host's ABI */
+  uint32_t abi_minor;
+  uint32_t reserved0;
+  void* host_context;
+  const char* instance_name; /* e.g. "mag"; valid until destroy() returns */
+
+  /* --- ABI 1.0 --- */
+  /* One line, no trailing newline needed. */
+  void (*log)(void* host_context, int32_t level, const char* message);
+  /* Typed access to the instance's params section. key is a name in that section, or a
+   * dotted path into nested maps ("model.order"). */
+  int32_t (*config_number)(void* host_context, const char* key, double* value);
+  /* *value points to host memory valid until destroy() returns. */
+  int32_t (*config_text)(void* host_context, const char* key, const char** value);
+  int32_t (*config_boolean)(void* host_context, const char* key, int32_t* value);
+  /* Data time (s, the log's time base) of the footfall being processed; NaN before the
+   * first footfall. There is no wall clock: replays must give the same result. */
+  double (*data_time)(void* host_context);
+  /* The instance's current state for people ("calibrating 40 %"), shown until replaced;
+   * flags as in the output. */
+  void (*report_status)(void* host_context, uint32_t flags, const char* status);
+} pdrnav_host_services;
+
+/* Everything the PDR core knows at a footfall (pdrnav::Footfall) plus the host's fused
+ * heading. Valid during on_footfall only. */
+typedef struct pdrnav_footfall {
+  uint32_t struct_size;
+  uint32_t stance_samples;
+  uint64_t index;            /* 0, 1, 2, ... */
+  double t;                  /* end of the stance, s */
+  double stance_start_t;     /* first still sample of the stance, s */
+  double position[3];        /* ENU from the start point, m */
+  double velocity[3];        /* after the zero-velocity update, m/s */
+  double attitude_wxyz[4];   /* unit quaternion body FLU -> ENU, w first */
+  double step[3];            /* position change since the previous footfall, m */
+  double heading_rad;        /* PDR heading, compass, [0, 2pi) */
+  double heading_increment_rad; /* clockwise change since the previous footfall */
+  double dt_since_last;      /* s (0 for the first footfall) */
+  double turn_rate_rad_s;    /* clockwise, about the vertical, over the stride */
+  double gyro_z_rad_s;       /* mean bias-corrected body z gyro over the stance */
+  double accel_roll_rad;     /* tilt from the accelerometer alone (ZYX Euler) */
+  double accel_pitch_rad;
+  double mean_specific_force[3]; /* body, m/s^2, bias-corrected, stance mean */
+  double mean_mag[3];        /* body, uT, stance mean; zero without magnetometer */
+  int32_t has_mag;           /* 0 or 1 */
+  uint32_t reserved0;
+  double position_covariance[9]; /* m^2, row-major */
+  double heading_variance;   /* PDR heading variance, rad^2 */
+  double gyro_bias[3];       /* estimated, rad/s (true = measured - bias) */
+  double accel_bias[3];      /* estimated, m/s^2 */
+  double fused_heading_rad;  /* host's fused heading before this footfall's outputs */
+  double fused_heading_variance_rad2;
+} pdrnav_footfall;
+
+/* One raw sample, after the sensor profile (SI, body FLU). Not extended in place: a minor
+ * may append fields, so walk the array with pdrnav_samples.sample_size as the stride. */
+typedef struct pdrnav_imu_sample {
+  double t;        /* s */
+  double gyro[3];  /* rad/s, not bias-corrected */
+  double accel[3]; /* specific force, m/s^2, not bias-corrected */
+  double mag[3];   /* uT, zero when has_mag is 0 */
+  int32_t has_mag;
+  uint32_t reserved0;
+} pdrnav_imu_sample;
+
+/* The raw samples since the previous footfall (up to and including this one's last stance
+ * sample). Valid during on_footfall only. */
+typedef struct pdrnav_samples {
+  uint32_t struct_size;
+  uint32_t sample_size; /* stride in bytes between samples, >= the v1.0 pdrnav_imu_sample */
+  const pdrnav_imu_sample* data;
+  uint64_t count;
+} pdrnav_samples;
+
+typedef struct pdrnav_named_value {
+  char name[PDRNAV_VALUE_NAME_SIZE]; /* NUL-terminated, e.g. "dip_deg"; units in the name */
+  double value;                      /* NaN means "not available" */
+} pdrnav_named_value;
+
+/* What an instance says at a footfall. The host zeroes it and sets struct_size to its own
+ * size (never smaller than the plugin's, by the minor rule); the plugin writes only the
+ * fields it knows. */
+typedef struct pdrnav_heading_output {
+  uint32_t struct_size;
+  int32_t kind;          /* PDRNAV_OUTPUT_* */
+  /* ABSOLUTE_HEADING: compass heading, rad. HEADING_CORRECTION: rad to add (clockwise) to
+   * the PDR heading. Both must be finite when kind is not NONE. */
+  double heading_rad;
+  double variance_rad2;  /* of the resulting heading; finite and > 0 when kind is not NONE */
+  uint32_t flags;        /* PDRNAV_FLAG_* */
+  uint32_t value_count;  /* used entries of values, <= PDRNAV_MAX_VALUES */
+  char status[PDRNAV_STATUS_SIZE]; /* one line for people, NUL-terminated; may be empty */
+  pdrnav_named_value values[PDRNAV_MAX_VALUES];
+} pdrnav_heading_output;
+
+/* The plugin's static description. Calls return PDRNAV_OK or PDRNAV_ERROR and must not
+ * let an exception or a longjmp cross them. seed and set_active may be NULL (ignored). */
+typedef struct pdrnav_plugin_descriptor {
+  uint32_t struct_size; /* sizeof(pdrnav_plugin_descriptor) as the plugin was built */
+  uint32_t abi_major;   /* PDRNAV_ABI_MAJOR as the plugin was built */
+  uint32_t abi_minor;   /* PDRNAV_ABI_MINOR as the plugin was built */
+  uint32_t reserved0;
+  const char* name;        /* the type in configs: lower case, digits, '-', e.g. "fixed-offset";
+                              the library file is pdrnav_<name with '-' as '_'>.so */
+  const char* version;     /* the plugin's own version, e.g. "1.2.0" */
+  const char* license;     /* SPDX identifier, e.g. "MIT" */
+  const char* description; /* one line */
+  const char* const* contexts; /* NULL-terminated list of contexts it is meant for
+                                  ("outdoor", "indoor", "tunnel", ...); NULL or empty: any */
+
+  /* One instance per configured entry. Return NULL on failure (after logging why). The host
+   * table stays valid until destroy(instance) returns. */
+  pdrnav_instance* (*create)(const pdrnav_host_services* host);
+  void (*destroy)(pdrnav_instance* instance);
+  /* Handover when the instance becomes active: the fused heading (compass, rad) and its
+   * variance (rad^2), so an aid that tracks its own heading can start from it. */
+  int32_t (*seed)(pdrnav_instance* instance, double fused_heading_rad, double variance_rad2);
+  /* Active instances are applied; inactive ones still get every footfall (shadow mode). */
+  int32_t (*set_active)(pdrnav_instance* instance, int32_t active);
+  /* Every footfall, in order, for every instance. */
+  int32_t (*on_footfall)(pdrnav_instance* instance, const pdrnav_footfall* footfall,
+                         const pdrnav_samples* samples, pdrnav_heading_output* output);
+} pdrnav_plugin_descriptor;
+
+/* Size of the 1.0 descriptor: the least a host of any 1.x accepts. */
+#define PDRNAV_DESCRIPTOR_SIZE_1_0 \
+  (offsetof(pdrnav_plugin_descriptor, on_footfall) + sizeof(void (*)(void)))
+
+typedef const pdrnav_plugin_descriptor* (*pdrnav_plugin_entry_fn)(void);
+
+/* Declared here so a plugin's definition is checked against it. */
+PDRNAV_PLUGIN_EXPORT const pdrnav_plugin_descriptor* pdrnav_plugin_entry(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* PDRNAV_SDK_PLUGIN_ABI_H */

@@ -1,0 +1,91 @@
+#include "pdrnav/aiding/heading_aid_loader.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "pdrnav/aiding/plugin_error.hpp"
+#include "pdrnav/aiding/plugin_heading_aid.hpp"
+#include "pdrnav/aiding/plugin_registry.hpp"
+
+namespace pdrnav {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool valid_instance_name(const std::string& s) {
+  if (s.empty()) return false;
+  for (char c : s)
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+          c == '.'))
+      return false;
+  return true;
+}
+
+fs::path resolve(const fs::path& base, const std::string& p) {
+  const fs::path path(p);
+  return path.is_absolute() || base.empty() ? path : base / path;
+}
+
+}  // namespace
+
+std::vector<std::unique_ptr<HeadingAid>> load_heading_aids(const ConfigNode& aiding, const std::string& config_file,
+                                                           PluginLogSink log, std::vector<std::string>& warnings) {
+  const fs::path base = fs::path(config_file.empty() ? aiding.file() : config_file).parent_path();
+
+  std::vector<fs::path> dirs;
+  for (const auto& d : aiding.texts("plugin_path")) dirs.push_back(resolve(base, d));
+  PluginRegistry registry(PluginSearchPath::standard(dirs));
+
+  std::vector<std::unique_ptr<HeadingAid>> aids;
+  const auto instances = aiding.find_child("instances");
+  if (!instances) return aids;
+  if (!instances->is_map()) aiding.fail("instances", "expected a mapping of instance name -> definition");
+
+  for (const std::string& name : instances->keys()) {
+    const ConfigNode def = instances->child(name);
+    if (!valid_instance_name(name)) instances->fail(name, "instance names may hold only letters, digits, '_', '-', '.'");
+    if (!def.is_map()) instances->fail(name, "expected a mapping with type, library, optional, params");
+    const std::string type = def.text("type", "");
+    // `type: null` is YAML's null, not the plugin "null": say so instead of "needs a type".
+    const auto keys = def.keys();
+    if (type.empty() && std::find(keys.begin(), keys.end(), "type") != keys.end())
+      def.fail("type", "is empty or YAML null; quote a plugin name that YAML reads as null: type: \"null\"");
+    const std::string library = def.text("library", "");
+    const bool optional = def.boolean("optional", false);
+    std::optional<ConfigNode> params = def.find_child("params");
+    if (params && !params->is_map()) def.fail("params", "expected a mapping of the instance's parameters");
+    def.reject_unknown_keys();
+    if (type.empty() && library.empty()) def.fail("", "needs a type (plugin name) or a library (file)");
+
+    try {
+      std::shared_ptr<const PluginLibrary> lib;
+      if (library.empty()) {
+        lib = registry.for_type(type);
+      } else {
+        lib = registry.at(resolve(base, library));
+        if (!type.empty() && lib->info().name != type)
+          throw PluginError(lib->info().path + ": declares plugin '" + lib->info().name + "', but type is '" + type +
+                            "'");
+      }
+      auto host = std::make_unique<PluginHostServices>(name, params, log);
+      PluginHostServices& host_ref = *host;
+      auto aid = std::make_unique<PluginHeadingAid>(std::move(lib), name, std::move(host));
+      host_ref.reject_unknown_params();  // ConfigError: a typo is fatal even when optional
+      aids.push_back(std::move(aid));
+    } catch (const PluginError& e) {
+      const PluginError located(name, e.message(), def.where());
+      if (!optional) throw located;
+      warnings.push_back(std::string(located.what()) + " (optional instance: going on without it)");
+      if (log) {
+        try {
+          log(PluginLogLevel::warning, name, warnings.back());
+        } catch (...) {
+        }
+      }
+    }
+  }
+  return aids;
+}
+
+}  // namespace pdrnav

@@ -1,0 +1,158 @@
+#include "pdrnav/aiding/plugin_host_services.hpp"
+
+#include <cstdio>
+#include <limits>
+
+#include "pdrnav/common/error.hpp"
+
+namespace pdrnav {
+
+PluginHostServices::PluginHostServices(std::string instance, std::optional<ConfigNode> params, PluginLogSink log)
+    : instance_(std::move(instance)),
+      params_(std::move(params)),
+      log_(std::move(log)),
+      data_time_(std::numeric_limits<double>::quiet_NaN()) {
+  table_.struct_size = sizeof(pdrnav_host_services);
+  table_.abi_major = PDRNAV_ABI_MAJOR;
+  table_.abi_minor = PDRNAV_ABI_MINOR;
+  table_.host_context = this;
+  table_.instance_name = instance_.c_str();
+  table_.log = &log_cb;
+  table_.config_number = &number_cb;
+  table_.config_text = &text_cb;
+  table_.config_boolean = &boolean_cb;
+  table_.data_time = &data_time_cb;
+  table_.report_status = &status_cb;
+}
+
+const ConfigNode* PluginHostServices::section_for(const std::string& dotted, std::string& last, bool& wrong_type) {
+  wrong_type = false;
+  if (!params_) return nullptr;
+  const ConfigNode* node = &*params_;
+  std::size_t start = 0;
+  for (std::size_t dot; (dot = dotted.find('.', start)) != std::string::npos; start = dot + 1) {
+    const std::string prefix = dotted.substr(0, dot);
+    auto it = sections_.find(prefix);
+    if (it == sections_.end()) {
+      auto child = node->find_child(dotted.substr(start, dot - start));
+      if (!child) return nullptr;
+      if (!child->is_map()) {
+        wrong_type = true;
+        record_config_problem(child->where() + ": " + child->path() + ": expected a mapping");
+        return nullptr;
+      }
+      it = sections_.emplace(prefix, *child).first;
+    }
+    node = &it->second;
+  }
+  last = dotted.substr(start);
+  return node;
+}
+
+void PluginHostServices::record_config_problem(const std::string& what) {
+  if (config_problem_.empty()) config_problem_ = what;
+}
+
+void PluginHostServices::reject_unknown_params() const {
+  if (!params_) return;
+  params_->reject_unknown_keys();
+  for (const auto& [path, node] : sections_) node.reject_unknown_keys();
+}
+
+namespace {
+PluginHostServices& self(void* ctx) { return *static_cast<PluginHostServices*>(ctx); }
+}  // namespace
+
+void PluginHostServices::log_cb(void* ctx, std::int32_t level, const char* message) noexcept {
+  try {
+    auto& s = self(ctx);
+    const std::string m = message ? message : "";
+    const auto lv = static_cast<PluginLogLevel>(level < PDRNAV_LOG_TRACE   ? PDRNAV_LOG_TRACE
+                                                : level > PDRNAV_LOG_ERROR ? PDRNAV_LOG_ERROR
+                                                                           : level);
+    if (lv == PluginLogLevel::error) s.last_error_ = m;
+    if (s.log_) {
+      s.log_(lv, s.instance_, m);
+    } else if (lv >= PluginLogLevel::warning) {
+      std::fprintf(stderr, "pdrnav: %s: %s: %s\n", to_string(lv), s.instance_.c_str(), m.c_str());
+    }
+  } catch (...) {
+    // A failing sink must not take the plugin down with it.
+  }
+}
+
+std::int32_t PluginHostServices::number_cb(void* ctx, const char* key, double* value) noexcept {
+  try {
+    auto& s = self(ctx);
+    std::string last;
+    bool wrong = false;
+    const ConfigNode* node = key ? s.section_for(key, last, wrong) : nullptr;
+    if (wrong) return PDRNAV_CONFIG_WRONG_TYPE;
+    if (!node || !node->has(last)) return PDRNAV_CONFIG_ABSENT;
+    try {
+      const double v = node->number(last, 0.0);
+      if (value) *value = v;
+      return PDRNAV_CONFIG_FOUND;
+    } catch (const ConfigError& e) {
+      s.record_config_problem(e.what());
+      return PDRNAV_CONFIG_WRONG_TYPE;
+    }
+  } catch (...) {
+    return PDRNAV_CONFIG_ABSENT;
+  }
+}
+
+std::int32_t PluginHostServices::text_cb(void* ctx, const char* key, const char** value) noexcept {
+  try {
+    auto& s = self(ctx);
+    std::string last;
+    bool wrong = false;
+    const ConfigNode* node = key ? s.section_for(key, last, wrong) : nullptr;
+    if (wrong) return PDRNAV_CONFIG_WRONG_TYPE;
+    if (!node || !node->has(last)) return PDRNAV_CONFIG_ABSENT;
+    try {
+      s.texts_.push_back(node->text(last, ""));
+      if (value) *value = s.texts_.back().c_str();
+      return PDRNAV_CONFIG_FOUND;
+    } catch (const ConfigError& e) {
+      s.record_config_problem(e.what());
+      return PDRNAV_CONFIG_WRONG_TYPE;
+    }
+  } catch (...) {
+    return PDRNAV_CONFIG_ABSENT;
+  }
+}
+
+std::int32_t PluginHostServices::boolean_cb(void* ctx, const char* key, std::int32_t* value) noexcept {
+  try {
+    auto& s = self(ctx);
+    std::string last;
+    bool wrong = false;
+    const ConfigNode* node = key ? s.section_for(key, last, wrong) : nullptr;
+    if (wrong) return PDRNAV_CONFIG_WRONG_TYPE;
+    if (!node || !node->has(last)) return PDRNAV_CONFIG_ABSENT;
+    try {
+      const bool v = node->boolean(last, false);
+      if (value) *value = v ? 1 : 0;
+      return PDRNAV_CONFIG_FOUND;
+    } catch (const ConfigError& e) {
+      s.record_config_problem(e.what());
+      return PDRNAV_CONFIG_WRONG_TYPE;
+    }
+  } catch (...) {
+    return PDRNAV_CONFIG_ABSENT;
+  }
+}
+
+double PluginHostServices::data_time_cb(void* ctx) noexcept { return self(ctx).data_time_; }
+
+void PluginHostServices::status_cb(void* ctx, std::uint32_t flags, const char* status) noexcept {
+  try {
+    auto& s = self(ctx);
+    s.status_ = status ? status : "";
+    s.status_flags_ = flags;
+  } catch (...) {
+  }
+}
+
+}  // namespace pdrnav

@@ -1,0 +1,75 @@
+// `pdrnav igrf`: the published Perth reference through the CLI (JSON and table), and one-line
+// errors for a date outside the model and a bad coefficient file.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+CliRun run_cli(const std::string& args) {
+  CliRun r;
+  const std::string cmd = std::string("'") + PDRNAV_CLI + "' " + args + " 2>&1";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+double json_number(const std::string& json, const std::string& key) {
+  const auto at = json.find("\"" + key + "\":");
+  if (at == std::string::npos) return std::nan("");
+  return std::stod(json.substr(at + key.size() + 3));
+}
+
+const std::string kCoeffs = std::string(" --coeffs '") + PDRNAV_CONFIG_DIR + "/geo/igrf14coeffs.txt'";
+
+TEST(CliIgrf, PerthJson) {
+  const CliRun r = run_cli("igrf --lat -31.9398 --lon 115.9665 --alt-km 0 --date 2025-08-16 --json" + kCoeffs);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NEAR(json_number(r.output, "D_deg"), -1.49, 0.005) << r.output;
+  EXPECT_NEAR(json_number(r.output, "I_deg"), -65.82, 0.005) << r.output;
+  EXPECT_NEAR(json_number(r.output, "H_nT"), 23943.1, 0.05) << r.output;
+  EXPECT_NEAR(json_number(r.output, "F_nT"), 58455.2, 0.05) << r.output;
+  for (const char* key : {"north_nT", "east_nT", "down_nT"}) EXPECT_TRUE(std::isfinite(json_number(r.output, key))) << key;
+}
+
+TEST(CliIgrf, PerthTable) {
+  const CliRun r = run_cli("igrf --lat -31.9398 --lon 115.9665 --year 2025.6219" + kCoeffs);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("declination D       -1.49 deg"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("total F           58455.2 nT"), std::string::npos) << r.output;
+}
+
+TEST(CliIgrf, DateOutsideTheModelIsOneLineError) {
+  const CliRun r = run_cli("igrf --lat 0 --lon 0 --year 2031" + kCoeffs);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.output, "pdrnav: error: date 2031.000 is outside the IGRF model's span 1900.000 to 2030.000\n");
+}
+
+TEST(CliIgrf, BadCoefficientFileNamesFileAndLine) {
+  // A test-value table is not a coefficient table: the error must say where.
+  const std::string bad = std::string(PDRNAV_TEST_DATA_DIR) + "/igrf/igrf14_test_values_bgs_pyIGRF.csv";
+  const CliRun r = run_cli("igrf --lat 0 --lon 0 --year 2020 --coeffs '" + bad + "'");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.output, "pdrnav: error: " + bad + ":3: unexpected line (not a comment, header or g/h row)\n");
+}
+
+TEST(CliIgrf, NeedsExactlyOneDate) {
+  EXPECT_NE(run_cli("igrf --lat 0 --lon 0" + kCoeffs).status, 0);
+  EXPECT_NE(run_cli("igrf --lat 0 --lon 0 --year 2020 --date 2020-01-01" + kCoeffs).status, 0);
+}
+
+}  // namespace
