@@ -36,7 +36,7 @@ pdr:
 
   filter:                        # 15-state error-state EKF [position, velocity, attitude, accel bias, gyro bias]
     gravity_mps2: 9.80665        # local gravity; 0 = the |f| measured during alignment
-    accel_noise_mps2: 0.1        # accelerometer white noise (inflated over the datasheet), m/s^2
+    accel_noise_mps2: 0.08       # accelerometer white noise (inflated over the datasheet), m/s^2
     gyro_noise_deg_s: 0.5        # gyro white noise (inflated), deg/s
     accel_bias_walk_mps2_sqrt_s: 1.0e-4   # accelerometer bias random walk, m/s^2/sqrt(s)
     gyro_bias_walk_deg_s_sqrt_s: 5.7296e-4  # gyro bias random walk, deg/s/sqrt(s) (1e-5 rad/s/sqrt(s))

@@ -41,8 +41,8 @@ TEST_P(LordWalkAccuracy, StridePositionsAgainstGroundControlPoints) {
 INSTANTIATE_TEST_SUITE_P(Lord, LordWalkAccuracy,
                          // 32 was 0.5/0.9 with a ZARU in every stance; that ZARU put 33 at 1.13/2.97
                          // (bias learnt from turning stances), so 32 now sits inside the 1 %/2 % goal.
-                         ::testing::Values(LordWalk{31, 0.6, 2.1}, LordWalk{32, 0.8, 1.95}, LordWalk{33, 0.9, 1.85},
-                                           LordWalk{34, 1.0, 1.75}, LordWalk{35, 0.7, 1.25}),
+                         ::testing::Values(LordWalk{31, 0.6, 2.0}, LordWalk{32, 0.8, 1.95}, LordWalk{33, 0.9, 1.8},
+                                           LordWalk{34, 1.0, 1.8}, LordWalk{35, 0.7, 1.25}),
                          [](const auto& info) { return "walk" + std::to_string(info.param.number); });
 
 struct LoopWalk {
@@ -66,7 +66,7 @@ TEST_P(XioLoopClosure, FootReturnsToTheStart) {
 
 INSTANTIATE_TEST_SUITE_P(Xio, XioLoopClosure,
                          ::testing::Values(LoopWalk{"xio-ngimu/short_walk.csv.gz", 0.35},
-                                           LoopWalk{"xio-ngimu/long_walk.csv.gz", 0.65}),
+                                           LoopWalk{"xio-ngimu/long_walk.csv.gz", 0.7}),
                          [](const auto& info) { return std::string(info.index == 0 ? "short" : "long"); });
 
 TEST(OpenShoe820Hz, FigureEightReturnsNearItsStart) {

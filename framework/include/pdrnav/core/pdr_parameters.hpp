@@ -40,7 +40,7 @@ struct DetectorParameters {
 
 struct FilterParameters {
   double gravity_mps2 = 9.80665;       // 0: use |f| measured during alignment
-  double accel_noise_mps2 = 0.1;       // inflated over datasheets; larger makes ZUPTs pull stance positions back (short strides)
+  double accel_noise_mps2 = 0.08;      // inflated over datasheets; larger makes ZUPTs pull stance positions back (short strides)
   double gyro_noise_rad_s = 0.5 * std::numbers::pi / 180.0;
   double accel_bias_walk_mps2_sqrt_s = 1e-4;
   double gyro_bias_walk_rad_s_sqrt_s = 1e-5;
