@@ -87,7 +87,11 @@ bool ConfigNode::is_sequence() const { return node_->IsSequence(); }
 bool ConfigNode::is_null() const { return node_->IsNull(); }
 
 bool ConfigNode::has(const std::string& key) const {
-  return node_->IsMap() && (*node_)[key] && !(*node_)[key].IsNull();
+  if (!node_->IsMap()) return false;
+  // Through a const reference: yaml-cpp's non-const operator[] would insert the key.
+  const YAML::Node& self = *node_;
+  const YAML::Node v = self[key];
+  return v.IsDefined() && !v.IsNull();
 }
 
 std::vector<std::string> ConfigNode::keys() const {

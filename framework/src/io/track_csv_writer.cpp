@@ -11,6 +11,15 @@ namespace pdrnav {
 
 namespace {
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+// Names come from configuration (instance and context names): quote them if they would
+// break the row (RFC 4180: double the quotes inside).
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
 }
 
 const char* TrackCsvWriter::header() {
@@ -40,7 +49,7 @@ void TrackCsvWriter::write(const TrackPoint& p) {
   std::fprintf(file_, "%.4f,%.4f,%.4f,%.4f,%.3f,%.4f,%.4f,%.4f,%.3f,%.3f,%.4f,%.4f,%.4f,%.3f,%s,%s\n", p.t,
                p.position.x(), p.position.y(), p.position.z(), p.heading_rad * kRadToDeg, p.velocity.x(),
                p.velocity.y(), p.velocity.z(), p.roll_rad * kRadToDeg, p.pitch_rad * kRadToDeg, p.step_length_m,
-               p.sigma_horizontal_m, p.sigma_heading_rad * kRadToDeg, p.pdr_heading_rad * kRadToDeg, p.source.c_str(), p.context.c_str());
+               p.sigma_horizontal_m, p.sigma_heading_rad * kRadToDeg, p.pdr_heading_rad * kRadToDeg, csv_field(p.source).c_str(), csv_field(p.context).c_str());
   // A footfall is about once a second: flushing every few rows costs nothing and keeps a
   // live file readable (tail -f) and complete up to the last stride if the process dies.
   if (++rows_ % 16 == 0) flush();
