@@ -12,5 +12,6 @@ void add_bench_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_plugins_command(CLI::App& app);
 void add_igrf_command(CLI::App& app);
+void add_simulate_command(CLI::App& app);
 
 }  // namespace pdrnav::cli

@@ -1,13 +1,17 @@
-// `pdrnav evaluate`: scores a track against ground-control points or by loop closure.
+// `pdrnav evaluate`: scores a track against ground-control points, by loop closure, or
+// against the truth of a `pdrnav simulate` run.
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "commands.hpp"
 #include "pdrnav/eval/ground_truth.hpp"
 #include "pdrnav/eval/report.hpp"
 #include "pdrnav/eval/scoring.hpp"
+#include "pdrnav/eval/sim_truth.hpp"
 #include "pdrnav/eval/track_file.hpp"
+#include "pdrnav/eval/truth_scoring.hpp"
 
 namespace pdrnav::cli {
 
@@ -16,6 +20,8 @@ struct EvaluateOptions {
   std::string track;
   std::string gcp;
   std::string stride_times;
+  std::string truth;
+  std::optional<double> align_m;
   bool loop = false;
   bool json = false;
   double tolerance_s = eval::GcpOptions{}.match_tolerance_s;
@@ -26,7 +32,8 @@ void add_evaluate_command(CLI::App& app) {
   auto opt = std::make_shared<EvaluateOptions>();
   auto* cmd = app.add_subcommand(
       "evaluate",
-      "Score a track (from `pdrnav run`) against ground-control points or by loop closure");
+      "Score a track (from `pdrnav run`) against ground-control points, by loop closure, or "
+      "against simulator truth");
   cmd->add_option("track", opt->track, "Track CSV: t,x,y,z,heading_deg,... one row per footfall")
       ->required();
   // Exactly one scoring mode.
@@ -34,6 +41,10 @@ void add_evaluate_command(CLI::App& app) {
   auto* gcp = mode->add_option("--gcp", opt->gcp,
                                "Ground-control points CSV: stride_number,gcp_x_m,gcp_y_m");
   mode->add_flag("--loop", opt->loop, "Loop closure: distance of the track's end from its start");
+  auto* truth = mode->add_option(
+      "--truth", opt->truth,
+      "Output folder of `pdrnav simulate`: truth.csv, footfalls.csv (meta.json optional)")
+      ->type_name("DIR");
   mode->require_option(1);
   auto* strides = cmd->add_option(
       "--stride-times", opt->stride_times,
@@ -45,14 +56,28 @@ void add_evaluate_command(CLI::App& app) {
           ->capture_default_str()
           ->check(CLI::Range(0.0, 10.0));
   cmd->add_flag("--json", opt->json, "Print one JSON object instead of a table");
+  auto* align =
+      cmd->add_option("--align", opt->align_m,
+                      "With --truth, for runs without absolute heading: rotate the track about "
+                      "its start to match the truth's direction at the first footfall at least "
+                      "METRES away (no mirror)")
+          ->type_name("METRES")
+          ->check(CLI::PositiveNumber);
   strides->needs(gcp);
   tolerance->needs(gcp);
-  cmd->callback([opt] {
+  align->needs(truth);
+  cmd->callback([opt, truth] {
     const auto track = eval::read_track_csv(opt->track);
     std::string out;
     if (opt->loop) {
       const auto score = eval::score_loop(track);
       out = opt->json ? eval::to_json(score) + "\n" : eval::format_table(score);
+    } else if (truth->count() > 0) {
+      eval::TruthOptions options;
+      options.align_min_distance_m = opt->align_m;
+      const auto score = eval::score_truth(track, opt->truth, options);
+      const auto seed = eval::read_sim_seed(eval::sim_truth_files(opt->truth).meta);
+      out = opt->json ? eval::to_json(score, seed) + "\n" : eval::format_table(score, seed);
     } else {
       const auto truth = eval::read_gcp_ground_truth(
           opt->gcp, eval::resolve_stride_times_path(opt->gcp, opt->stride_times));

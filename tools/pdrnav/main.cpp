@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   pdrnav::cli::add_convert_command(app);
   pdrnav::cli::add_plugins_command(app);
   pdrnav::cli::add_igrf_command(app);
+  pdrnav::cli::add_simulate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -17,16 +17,23 @@ std::string_view trim(std::string_view s) {
   return s.substr(first, last - first + 1);
 }
 
-std::vector<std::string> split(std::string_view line) {
-  std::vector<std::string> out;
+// Into `out`, reusing its strings' storage: long truth files have hundreds of thousands of rows.
+void split(std::string_view line, std::vector<std::string>& out) {
+  std::size_t n = 0;
   std::size_t start = 0;
   while (true) {
     const auto comma = line.find(',', start);
-    out.emplace_back(trim(line.substr(start, comma - start)));
+    const auto cell = trim(line.substr(start, comma - start));
+    if (n < out.size()) {
+      out[n].assign(cell);
+    } else {
+      out.emplace_back(cell);
+    }
+    ++n;
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
-  return out;
+  out.resize(n);
 }
 
 // getline plus Windows line endings.
@@ -45,7 +52,7 @@ CsvTable::CsvTable(const std::string& path) : path_(path), in_(path) {
   line_ = 1;
   if (line.starts_with("\xEF\xBB\xBF")) line.erase(0, 3);  // spreadsheet exports add a BOM
   if (trim(line).empty()) fail("empty header line");
-  header_ = split(line);
+  split(line, header_);
   for (std::size_t i = 0; i < header_.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
       if (!header_[i].empty() && header_[i] == header_[j]) {
@@ -63,11 +70,11 @@ std::size_t CsvTable::column(std::string_view name) const {
 }
 
 bool CsvTable::next_row() {
-  std::string line;
+  std::string& line = line_buffer_;
   while (read_line(in_, line)) {
     ++line_;
     if (trim(line).empty()) continue;
-    cells_ = split(line);
+    split(line, cells_);
     if (cells_.size() != header_.size()) {
       fail(std::to_string(cells_.size()) + " fields, the header has " +
            std::to_string(header_.size()));
@@ -80,17 +87,18 @@ bool CsvTable::next_row() {
 
 double CsvTable::number(std::size_t col) const {
   const std::string& cell = cells_.at(col);
-  const std::string where = "column '" + header_[col] + "': ";
-  if (cell.empty()) fail(where + "empty cell");
+  // Built only on failure: this runs for every cell of every row.
+  const auto where = [&] { return "column '" + header_[col] + "': "; };
+  if (cell.empty()) fail(where() + "empty cell");
   std::string_view text = cell;
   if (text.front() == '+') text.remove_prefix(1);  // from_chars rejects an explicit plus
   double v = 0.0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec == std::errc::result_out_of_range) fail(where + "'" + cell + "' is out of range");
+  if (ec == std::errc::result_out_of_range) fail(where() + "'" + cell + "' is out of range");
   if (ec != std::errc{} || end != text.data() + text.size()) {
-    fail(where + "'" + cell + "' is not a number");
+    fail(where() + "'" + cell + "' is not a number");
   }
-  if (!std::isfinite(v)) fail(where + "'" + cell + "' is not a finite number");
+  if (!std::isfinite(v)) fail(where() + "'" + cell + "' is not a finite number");
   return v;
 }
 

@@ -29,6 +29,9 @@ class CsvTable {
   // The cell as an integer; also accepts an integral value written as a float ("4.27e+02").
   long long integer(std::size_t col) const;
 
+  // The cell as text (already trimmed).
+  const std::string& text(std::size_t col) const { return cells_.at(col); }
+
   [[noreturn]] void fail(const std::string& what) const;
 
  private:
@@ -36,6 +39,7 @@ class CsvTable {
   std::ifstream in_;
   std::vector<std::string> header_;
   std::vector<std::string> cells_;
+  std::string line_buffer_;  // reused by next_row
   std::size_t line_ = 0;
 };
 

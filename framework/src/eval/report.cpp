@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <system_error>
+#include <vector>
 
 #include "pdrnav/common/json_writer.hpp"
 
@@ -43,6 +44,20 @@ std::string row(const std::string& metric, double metres, double percent) {
 
 std::string header() { return row("metric", "metres", "% of distance"); }
 
+// Per-context table: the name left-aligned, then right-aligned numeric columns.
+constexpr std::size_t kContextWidth = 12;
+constexpr std::size_t kCellWidth = 10;
+
+std::string context_row(const std::string& name, const std::vector<std::string>& cells) {
+  std::string out = pad_right(name, kContextWidth);
+  for (const auto& c : cells) {
+    out += ' ';
+    out += pad_left(c, kCellWidth);
+  }
+  out += '\n';
+  return out;
+}
+
 }  // namespace
 
 std::string format_table(const GcpScore& s) {
@@ -74,6 +89,42 @@ std::string format_table(const LoopScore& s) {
   const double all = s.distance_m > 0.0 ? 100.0 : std::numeric_limits<double>::quiet_NaN();
   out += row("distance", s.distance_m, all);
   out += row("end to start", s.end_to_start_m, s.end_to_start_pct);
+  return out;
+}
+
+std::string format_table(const TruthScore& s, std::optional<std::uint64_t> seed) {
+  std::string out = "truth: " + std::to_string(s.footfalls) + " footfalls in the track, " +
+                    std::to_string(s.truth_footfalls) + " truth stances";
+  if (seed) out += " (seed " + std::to_string(*seed) + ")";
+  out += "\nfootfalls: " + std::to_string(s.matched) + " matched (mean |dt| " +
+         fixed(s.match_mean_abs_dt_s, 3) + " s), " + std::to_string(s.missed) + " missed, " +
+         std::to_string(s.extra) + " extra\n";
+  if (s.aligned) {
+    out += "alignment: rotation " + fixed(s.rotation_deg, 2) +
+           " deg (counter-clockwise, applied to the track), anchor footfall " +
+           std::to_string(s.anchor_footfall) + "\n";
+  } else {
+    out += "alignment: none (scored in the world frame)\n";
+  }
+  out += header();
+  const double all = s.distance_m > 0.0 ? 100.0 : std::numeric_limits<double>::quiet_NaN();
+  out += row("distance", s.distance_m, all);
+  out += row("mean error", s.mean_m, s.mean_pct);
+  out += row("max error", s.max_m, s.max_pct);
+  out += row("final error", s.final_m, s.final_pct);
+  out += row("vertical mean", fixed(s.vertical_mean_m, 3), "-");
+  out += row("vertical max", fixed(s.vertical_max_m, 3), "-");
+  out += row("vertical final", fixed(s.vertical_final_m, 3), "-");
+  out += "heading error: mean " + fixed(s.heading_mean_deg, 2) + " deg, mean |e| " +
+         fixed(s.heading_mean_abs_deg, 2) + " deg, RMS " + fixed(s.heading_rms_deg, 2) +
+         " deg, max " + fixed(s.heading_max_deg, 2) + " deg\n";
+  out += context_row("context", {"footfalls", "distance_m", "mean_m", "max_m", "drift_%",
+                                 "|hdg|_deg"});
+  for (const auto& c : s.contexts) {
+    out += context_row(c.name, {std::to_string(c.footfalls), fixed(c.distance_m, 3),
+                                fixed(c.mean_m, 3), fixed(c.max_m, 3), fixed(c.drift_pct, 2),
+                                fixed(c.heading_mean_abs_deg, 2)});
+  }
   return out;
 }
 
@@ -110,6 +161,59 @@ std::string to_json(const LoopScore& s) {
       .field("end_to_start_m", s.end_to_start_m)
       .field("end_to_start_pct", s.end_to_start_pct)
       .end_object();
+  return w.str();
+}
+
+std::string to_json(const TruthScore& s, std::optional<std::uint64_t> seed) {
+  JsonWriter w;
+  w.begin_object()
+      .field("mode", "truth")
+      .field("footfalls", s.footfalls)
+      .field("truth_footfalls", s.truth_footfalls)
+      .field("matched", s.matched)
+      .field("missed", s.missed)
+      .field("extra", s.extra)
+      .field("match_mean_abs_dt_s", s.match_mean_abs_dt_s)
+      .field("distance_m", s.distance_m)
+      .field("mean_m", s.mean_m)
+      .field("max_m", s.max_m)
+      .field("final_m", s.final_m)
+      .field("mean_pct", s.mean_pct)
+      .field("max_pct", s.max_pct)
+      .field("final_pct", s.final_pct)
+      .field("vertical_mean_m", s.vertical_mean_m)
+      .field("vertical_max_m", s.vertical_max_m)
+      .field("vertical_final_m", s.vertical_final_m)
+      .field("heading_mean_deg", s.heading_mean_deg)
+      .field("heading_mean_abs_deg", s.heading_mean_abs_deg)
+      .field("heading_rms_deg", s.heading_rms_deg)
+      .field("heading_max_deg", s.heading_max_deg)
+      .field("aligned", s.aligned)
+      .field("rotation_deg", s.rotation_deg);
+  w.key("anchor_footfall");
+  if (s.aligned) {
+    w.value(s.anchor_footfall);
+  } else {
+    w.null();
+  }
+  w.key("contexts").begin_object();
+  for (const auto& c : s.contexts) {
+    w.key(c.name)
+        .begin_object()
+        .field("footfalls", c.footfalls)
+        .field("distance_m", c.distance_m)
+        .field("mean_m", c.mean_m)
+        .field("max_m", c.max_m)
+        .field("drift_m", c.drift_m)
+        .field("drift_pct", c.drift_pct)
+        .field("vertical_mean_m", c.vertical_mean_m)
+        .field("heading_mean_abs_deg", c.heading_mean_abs_deg)
+        .field("heading_max_deg", c.heading_max_deg)
+        .end_object();
+  }
+  w.end_object();
+  if (seed) w.field("seed", *seed);
+  w.end_object();
   return w.str();
 }
 

@@ -1,0 +1,23 @@
+# Scenario "tunnel": 1.4 km through a rail tunnel with slow bends and a gentle grade; the
+# rails beside the walkway carry a slowly varying magnetisation and a traction return
+# current. Outdoor calibration at the portal.
+# Schema: see short.yaml's header and docs/simulator.md.
+name: tunnel
+seed: 1
+site: {latitude_deg: 47.3769, longitude_deg: 8.5417, altitude_m: 420, date: 2025-08-16}
+start_heading_deg: 80
+segments:
+  - {type: circle, radius_m: 3, turns: 2, direction: right, speed_mps: 1.0, context: outdoor}
+  - {type: stop, duration_s: 5}
+  - {type: straight, length_m: 60, heading_deg: 80}
+  - {type: straight, length_m: 300, climb_m: 4, context: tunnel}
+  - {type: arc, radius_m: 400, angle_deg: 25, climb_m: 2}
+  - {type: straight, length_m: 250, climb_m: 3}
+  - {type: stop, duration_s: 30}
+  - {type: arc, radius_m: 600, angle_deg: -20, climb_m: 2}
+  - {type: straight, length_m: 250, speed_mps: 1.6}
+  - {type: arc, radius_m: 300, angle_deg: 15}
+  - {type: straight, length_m: 40, context: outdoor}
+anomalies:
+  - {type: rail, name: rails and traction return, context: tunnel, lateral_m: 1.8, height_m: -0.3,
+     amplitude_uT: 6, wavelength_m: 35, decay_m: 2.0, current_A: 20, seed: 3}

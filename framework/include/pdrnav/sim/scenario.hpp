@@ -1,0 +1,143 @@
+#pragma once
+// A walk scenario for the simulator: where and when (site, date), how the walker moves
+// (gait), the sensor's error model, the magnetic anomalies and the path as a list of
+// segments. Loaded from YAML (schema: docs/simulator.md, config/scenarios/*.yaml); every
+// value is converted to SI here, once. Compound segments (circle, waypoints, trail) are
+// expanded into primitives (line, arc, stairs, stop) at load time, so the path is fixed by
+// the file alone: the run seed changes the sensor noise and errors, never the path.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace pdrnav::sim {
+
+struct Site {
+  double latitude_deg = -31.9398;
+  double longitude_deg = 115.9665;
+  double altitude_m = 0.0;  // above the WGS84 ellipsoid
+  std::string date = "2025-08-16";
+};
+
+// Gait at the reference speed; stride time scales with sqrt(reference / speed), stance and
+// pitch amplitudes follow (stance clamped to [min, max]).
+struct GaitParameters {
+  double speed_mps = 1.4;            // default pace of walking segments
+  double reference_speed_mps = 1.4;  // the pace the figures below describe
+  double stride_time_s = 1.05;       // one full gait cycle of the instrumented foot
+  double stance_fraction = 0.4;      // zero-velocity part of the cycle
+  double min_stance_s = 0.3;
+  double max_stance_s = 0.6;
+  double clearance_m = 0.06;          // extra sensor height at mid-swing
+  double toe_off_pitch_rad = 0.70;    // 40 deg, toe down
+  double heel_strike_pitch_rad = 0.52;  // 30 deg, toe up
+  double roll_rad = 0.05;             // 3 deg eversion bump in swing
+  double heel_strike_g = 3.0;         // peak of the impact burst
+  double heel_strike_hz = 40.0;
+  double heel_strike_s = 0.05;        // burst duration
+  double foot_flat_s = 0.08;          // from the burst to the start of the stance
+  double turn_pivot_fraction = 0.3;   // share of a corner turned in stance (rest in swing)
+  double start_still_s = 10.0;        // standing still before the first step (alignment)
+  double end_still_s = 5.0;
+};
+
+// One sensor triad's errors, SI. measured = (I + diag(scale) + misalignment) true + bias
+// + white noise; then saturated at +-range and quantised to lsb (0 = off).
+struct TriadErrors {
+  double noise_density = 0.0;         // per sqrt(Hz): rad/s/sqrt(Hz) or m/s^2/sqrt(Hz)
+  double bias_turn_on_sigma = 0.0;    // constant per run, 1 sigma per axis
+  double bias_instability_sigma = 0.0;  // first-order Gauss-Markov, steady-state 1 sigma
+  double bias_correlation_s = 600.0;
+  double bias_random_walk = 0.0;      // per sqrt(s)
+  double scale_factor_sigma = 0.0;    // fraction
+  double misalignment_sigma = 0.0;    // rad, each off-diagonal element
+  double range = 0.0;                 // saturation, 0 = none
+  double lsb = 0.0;
+};
+
+struct ImuErrorParameters {
+  bool enabled = true;
+  TriadErrors gyro;
+  TriadErrors accel;
+  ImuErrorParameters();  // the Memsense nIMU defaults (docs/simulator.md)
+};
+
+struct MagnetometerParameters {
+  bool enabled = true;
+  double noise_uT = 0.3;
+  double hard_iron_sigma_uT = 10.0;
+  bool hard_iron_given = false;
+  Eigen::Vector3d hard_iron_uT = Eigen::Vector3d::Zero();
+  double soft_iron_sigma = 0.03;  // symmetric perturbation of the identity, each element
+  double misalignment_sigma_rad = 0.0087;  // 0.5 deg about each axis, relative to the IMU
+  double range_uT = 800.0;
+  double lsb_uT = 0.0;
+};
+
+struct AnomalySpec {
+  enum class Type { dipole, dipole_field, rail };
+  Type type = Type::dipole;
+  std::string name;
+  std::string where;  // FILE:LINE, for messages
+  // dipole: a fixed position, or a place on the path
+  bool has_position = false;
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  double at_path_m = 0.0;   // horizontal distance along the walked path
+  double lateral_m = 0.0;   // to the right of the walking direction
+  double depth_m = 0.3;     // below the ground at that point
+  Eigen::Vector3d moment_Am2 = Eigen::Vector3d(0.0, 0.0, 5.0);
+  // dipole_field / rail: a region given by points or by the footprint of a context
+  std::string context;
+  std::vector<Eigen::Vector3d> points_m;
+  double margin_m = 3.0;
+  double density_per_m2 = 0.3;
+  double moment_sigma_Am2 = 3.0;
+  double z_min_m = -0.6, z_max_m = 3.0;  // dipole heights relative to the floor
+  double min_distance_m = 0.3;  // softening: no point comes closer to a dipole than this
+  std::uint64_t seed = 1;
+  // rail
+  double amplitude_uT = 5.0;
+  double wavelength_m = 40.0;
+  double decay_m = 2.0;
+  double height_m = -0.2;
+  double current_A = 0.0;
+};
+
+struct Segment {
+  enum class Type { line, arc, stairs, stop };
+  Type type = Type::line;
+  std::string context;
+  std::string where;
+  double speed_mps = 0.0;  // 0 = the gait default
+  double length_m = 0.0;   // horizontal
+  bool has_heading = false;
+  double heading_rad = 0.0;  // ENU yaw (counter-clockwise from east)
+  double climb_m = 0.0;
+  double curvature = 0.0;    // arc: 1/m, positive counter-clockwise (left)
+  int steps = 0;             // stairs
+  double duration_s = 0.0;   // stop
+  bool calibration = false;  // a calibration circle
+};
+
+struct Scenario {
+  std::string name;
+  std::string file;
+  std::uint64_t seed = 1;
+  double rate_hz = 200.0;
+  Site site;
+  GaitParameters gait;
+  ImuErrorParameters imu;
+  MagnetometerParameters magnetometer;
+  double start_heading_rad = 1.5707963267948966;  // ENU yaw of the first step (north)
+  std::vector<std::string> contexts;  // names in order of first use; indices below
+  std::vector<Segment> segments;
+  std::vector<AnomalySpec> anomalies;
+
+  // Throws ConfigError "FILE:LINE: key.path: what" for any bad or unknown key.
+  static Scenario load(const std::string& path);
+  static Scenario parse(const std::string& text, const std::string& origin);
+  int context_index(const std::string& name) const;
+};
+
+}  // namespace pdrnav::sim

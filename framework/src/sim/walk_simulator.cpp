@@ -1,0 +1,65 @@
+#include "pdrnav/sim/walk_simulator.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "pdrnav/common/error.hpp"
+#include "pdrnav/geo/igrf_model.hpp"
+
+namespace pdrnav::sim {
+
+namespace {
+
+constexpr double kG = 9.80665;
+
+Scenario checked_rate(Scenario sc, const SimulationOptions& o) {
+  if (o.rate_hz) sc.rate_hz = *o.rate_hz;
+  if (!(sc.rate_hz >= 60.0 && sc.rate_hz <= 1000.0))
+    throw ConfigError("rate " + std::to_string(sc.rate_hz) + " Hz out of range: must be 60 to 1000");
+  if (o.ideal) {
+    sc.imu.enabled = false;
+    sc.magnetometer.enabled = false;
+  }
+  return sc;
+}
+
+geo::MagneticField site_field(const Scenario& sc, const SimulationOptions& o) {
+  const auto model = geo::IgrfModel::load(geo::locate_igrf_coefficients(o.igrf_coefficients));
+  return model.field_geodetic(sc.site.latitude_deg, sc.site.longitude_deg, sc.site.altitude_m,
+                              geo::decimal_year_from_iso_date(sc.site.date));
+}
+
+}  // namespace
+
+WalkSimulator::WalkSimulator(Scenario scenario, const SimulationOptions& o)
+    : scenario_(checked_rate(std::move(scenario), o)),
+      seed_(o.seed.value_or(scenario_.seed)),
+      rate_(scenario_.rate_hz),
+      year_(geo::decimal_year_from_iso_date(scenario_.site.date)),
+      trajectory_(FootstepPlanner::plan(scenario_), scenario_.gait),
+      environment_(scenario_, trajectory_.footsteps(), site_field(scenario_, o)),
+      imu_(scenario_.imu, rate_, seed_),
+      mag_(scenario_.magnetometer, seed_) {
+  count_ = static_cast<std::uint64_t>(std::floor(trajectory_.duration() * rate_)) + 1;
+}
+
+bool WalkSimulator::next(SimSample& s) {
+  if (i_ >= count_) return false;
+  const double t = static_cast<double>(i_++) / rate_;  // no accumulated rounding
+  s.truth = trajectory_.evaluate(t);
+  const FootState& f = s.truth;
+  s.ideal.t = s.measured.t = t;
+  s.ideal.gyro = f.omega_b;
+  s.ideal.accel = f.r_nb.transpose() * (f.a + Eigen::Vector3d(0.0, 0.0, kG));  // f = R^T (a - g)
+  s.ideal.mag = f.r_nb.transpose() * environment_.field_uT(f.p);
+  s.ideal.has_mag = s.measured.has_mag = true;
+  imu_.apply(s.ideal.gyro, s.ideal.accel, s.measured.gyro, s.measured.accel);
+  s.measured.mag = mag_.apply(s.ideal.mag);
+  double h = 90.0 - f.yaw * 180.0 / std::numbers::pi;
+  h = std::fmod(h, 360.0);
+  if (h < 0) h += 360.0;
+  s.heading_deg = h >= 360.0 ? 0.0 : h;
+  return true;
+}
+
+}  // namespace pdrnav::sim

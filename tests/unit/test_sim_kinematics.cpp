@@ -1,0 +1,102 @@
+// The simulator's foot kinematics: analytic derivatives agree with finite differences, and
+// the ideal IMU integrated by pdrnav's own Strapdown (with ideal zero-velocity resets during
+// the true stances) reproduces the true track.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pdrnav/core/strapdown.hpp"
+#include "pdrnav/sim/foot_trajectory.hpp"
+#include "pdrnav/sim/footstep_planner.hpp"
+#include "pdrnav/sim/scenario.hpp"
+
+using namespace pdrnav;
+using namespace pdrnav::sim;
+
+namespace {
+
+// ~420 m: calibration circle, corners, arcs, a winding trail with climb, stairs up and
+// down, stops and pace changes.
+const char* kWalk = R"(
+name: consistency
+start_heading_deg: 30
+gait: {start_still_s: 2, end_still_s: 1}
+segments:
+  - {type: circle, radius_m: 3, turns: 1, direction: left}
+  - {type: straight, length_m: 40, heading_deg: 75, climb_m: 3}
+  - {type: arc, radius_m: 15, angle_deg: 120, speed_mps: 1.8}
+  - {type: stop, duration_s: 3}
+  - {type: waypoints, frame_heading_deg: 25, points_m: [[0, 20], [15, 20], [15, 0, -1], [30, 0]], context: indoor}
+  - {type: stairs, steps: 16, direction: up, heading_deg: 115}
+  - {type: straight, length_m: 4}
+  - {type: stairs, steps: 16, direction: down, heading_deg: 295}
+  - {type: trail, length_m: 220, climb_m: -12, seed: 5, speed_mps: 0.9, context: outdoor}
+  - {type: arc, radius_m: 6, angle_deg: -200, speed_mps: 1.2}
+)";
+
+Eigen::Vector3d ideal_accel(const FootState& s) {
+  return s.r_nb.transpose() * (s.a + Eigen::Vector3d(0.0, 0.0, 9.80665));
+}
+
+}  // namespace
+
+TEST(SimKinematics, AnalyticDerivativesMatchFiniteDifferences) {
+  const Scenario sc = Scenario::parse(kWalk, "walk.yaml");
+  FootTrajectory traj(FootstepPlanner::plan(sc), sc.gait);
+  const double h = 1e-5;
+  double worst_v = 0, worst_a = 0, worst_w = 0;
+  for (double t = 0.0; t < traj.duration() - 2 * h; t += 0.0037) {
+    const FootState s0 = traj.evaluate(t - h), s1 = traj.evaluate(t), s2 = traj.evaluate(t + h);
+    worst_v = std::max(worst_v, ((s2.p - s0.p) / (2 * h) - s1.v).norm());
+    worst_a = std::max(worst_a, ((s2.v - s0.v) / (2 * h) - s1.a).norm());
+    // R' = R [w x]
+    const Eigen::Matrix3d dr = s1.r_nb.transpose() * (s2.r_nb - s0.r_nb) / (2 * h);
+    const Eigen::Vector3d w(dr(2, 1), dr(0, 2), dr(1, 0));
+    worst_w = std::max(worst_w, (w - s1.omega_b).norm());
+  }
+  std::printf("finite differences: v %.2e m/s, a %.2e m/s^2, w %.2e rad/s\n", worst_v, worst_a, worst_w);
+  EXPECT_LT(worst_v, 1e-4);
+  EXPECT_LT(worst_a, 2e-2);  // the heel-strike burst has |a'''| ~ 1e5 m/s^4
+  EXPECT_LT(worst_w, 1e-4);
+}
+
+TEST(SimKinematics, StrapdownWithIdealZuptReproducesTruth) {
+  const Scenario sc = Scenario::parse(kWalk, "walk.yaml");
+  FootTrajectory traj(FootstepPlanner::plan(sc), sc.gait);
+  const double rate = 1000.0, dt = 1.0 / rate;
+  FootState s = traj.evaluate(0.0);
+  Strapdown sd;
+  NavState init;
+  init.q_nb = Eigen::Quaterniond(s.r_nb);
+  init.p = s.p;
+  sd.reset(init);
+  Eigen::Vector3d g_prev = s.omega_b, f_prev = ideal_accel(s), p_prev = s.p;
+  double distance = 0.0, worst = 0.0;
+  std::size_t stances = 0;
+  bool was_stance = true;
+  const auto n = static_cast<long>(traj.duration() * rate);
+  for (long i = 1; i <= n; ++i) {
+    s = traj.evaluate(i * dt);
+    const Eigen::Vector3d f = ideal_accel(s);
+    sd.integrate(g_prev, s.omega_b, f_prev, f, dt);
+    if (s.stance) {
+      sd.correct(Eigen::Vector3d::Zero(), -sd.state().v, Eigen::Vector3d::Zero());  // ideal ZUPT
+      if (!was_stance) {
+        ++stances;
+        worst = std::max(worst, (sd.state().p - s.p).norm());
+      }
+    }
+    was_stance = s.stance;
+    distance += (s.p - p_prev).norm();
+    p_prev = s.p;
+    g_prev = s.omega_b;
+    f_prev = f;
+  }
+  const double final_err = (sd.state().p - s.p).norm();
+  const double pct = 100.0 * std::max(worst, final_err) / distance;
+  std::printf("consistency: %.1f m, %zu stances, worst %.4f m, final %.4f m = %.4f %% of distance\n", distance,
+              stances, worst, final_err, pct);
+  EXPECT_GT(distance, 300.0);
+  EXPECT_GT(stances, 200u);
+  EXPECT_LT(pct, 0.05);
+}
