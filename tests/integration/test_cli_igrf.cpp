@@ -1,6 +1,8 @@
 // `pdrnav igrf`: the published Perth reference through the CLI (JSON and table), and one-line
 // errors for a date outside the model and a bad coefficient file.
 #include <gtest/gtest.h>
+
+#include "cli_runner.hpp"
 #include <sys/wait.h>
 
 #include <array>
@@ -10,29 +12,9 @@
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
-
-CliRun run_cli(const std::string& args) {
-  CliRun r;
-  const std::string cmd = std::string("'") + PDRNAV_CLI + "' " + args + " 2>&1";
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-double json_number(const std::string& json, const std::string& key) {
-  const auto at = json.find("\"" + key + "\":");
-  if (at == std::string::npos) return std::nan("");
-  return std::stod(json.substr(at + key.size() + 3));
-}
+using pdrnav::testing::CliRun;
+using pdrnav::testing::json_number;
+using pdrnav::testing::run_cli;
 
 const std::string kCoeffs = std::string(" --coeffs '") + PDRNAV_CONFIG_DIR + "/geo/igrf14coeffs.txt'";
 

@@ -1,6 +1,8 @@
 // The LORD 3DM-GX5-25 ground truth as shipped, and `pdrnav evaluate` end to end on tracks
 // synthesized from it (real tracks come from `pdrnav run`, tested elsewhere).
 #include <gtest/gtest.h>
+
+#include "cli_runner.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -43,30 +45,9 @@ constexpr std::array<Walk, 5> kWalks = {{{31, 34, 47.855},
                                          {34, 25, 39.845},
                                          {35, 29, 55.490}}};
 
-struct Run {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
-
-Run run_cli(const std::string& args) {
-  Run r;
-  const std::string cmd = std::string("'") + PDRNAV_CLI + "' " + args + " 2>&1";
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-// The number after "key": in a flat JSON object (enough for our own output).
-double json_number(const std::string& json, const std::string& key) {
-  const auto at = json.find("\"" + key + "\":");
-  if (at == std::string::npos) return std::nan("");
-  return std::stod(json.substr(at + key.size() + 3));
-}
+using Run = pdrnav::testing::CliRun;
+using pdrnav::testing::json_number;
+using pdrnav::testing::run_cli;
 
 class EvaluateCli : public ::testing::Test {
  protected:

@@ -1,6 +1,8 @@
 // `pdrnav evaluate --truth DIR` end to end on a synthetic simulator output folder (the
 // simulator itself is tested elsewhere): JSON and table, --align, and bad input.
 #include <gtest/gtest.h>
+
+#include "cli_runner.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,12 +24,8 @@ struct CliResult {
   std::string err;
 };
 
-// The number after "key": (the first occurrence: top-level keys come before "contexts").
-double json_number(const std::string& json, const std::string& key) {
-  const auto at = json.find("\"" + key + "\":");
-  if (at == std::string::npos) return std::nan("");
-  return std::stod(json.substr(at + key.size() + 3));
-}
+// Top-level keys come before "contexts", so the first occurrence is the top-level one.
+using pdrnav::testing::json_number;
 
 class EvaluateTruthCli : public ::testing::Test {
  protected:

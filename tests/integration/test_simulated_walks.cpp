@@ -2,6 +2,8 @@
 // simulate -> run -> evaluate --truth. Every scenario must generate; the PDR-only track on
 // `short` must match the truth to the baseline figures of docs/baseline.md.
 #include <gtest/gtest.h>
+
+#include "cli_runner.hpp"
 #include <unistd.h>
 
 #include <cstdio>
@@ -14,20 +16,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string capture(const std::string& cmd) {
-  std::string out;
-  if (FILE* p = ::popen(cmd.c_str(), "r")) {
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, p)) out += buf;
-    EXPECT_EQ(::pclose(p), 0) << cmd;
-  }
-  return out;
-}
+using pdrnav::testing::json_number;
 
-double json_number(const std::string& json, const std::string& key) {
-  const auto at = json.find("\"" + key + "\":");
-  if (at == std::string::npos) return -1e300;
-  return std::stod(json.substr(at + key.size() + 3));
+// Runs pdrnav with these arguments; expects success and returns what it printed.
+std::string capture(const std::string& args) {
+  const pdrnav::testing::CliRun r = pdrnav::testing::run_cli(args);
+  EXPECT_EQ(r.status, 0) << args << "\n" << r.output;
+  return r.output;
 }
 
 class SimulatedWalks : public ::testing::Test {
@@ -37,19 +32,18 @@ class SimulatedWalks : public ::testing::Test {
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
-  std::string cli() const { return PDRNAV_CLI; }
   fs::path dir_;
 };
 
 TEST_F(SimulatedWalks, ShortScenarioPdrOnlyMatchesItsBaseline) {
   const std::string out = (dir_ / "short").string();
-  const std::string sim = capture(cli() + " simulate --scenario " + PDRNAV_CONFIG_DIR + "/scenarios/short.yaml --output " +
+  const std::string sim = capture(std::string("simulate --scenario ") + PDRNAV_CONFIG_DIR + "/scenarios/short.yaml --output " +
                                   out + " --seed 1 --json");
   EXPECT_GT(json_number(sim, "distance_m"), 300.0);
   for (const char* f : {"imu.csv", "truth.csv", "footfalls.csv", "meta.json"}) EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
-  capture(cli() + " run --config " + PDRNAV_CONFIG_DIR + "/pdr-only.yaml --input " + out + "/imu.csv --output " + out +
+  capture(std::string("run --config ") + PDRNAV_CONFIG_DIR + "/pdr-only.yaml --input " + out + "/imu.csv --output " + out +
           "/track.csv --no-progress --json");
-  const std::string score = capture(cli() + " evaluate --truth " + out + " " + out + "/track.csv --align 5 --json");
+  const std::string score = capture("evaluate --truth " + out + " " + out + "/track.csv --align 5 --json");
   std::printf("%s", score.c_str());
   EXPECT_EQ(json_number(score, "missed"), 0.0);
   // docs/baseline.md, seed 1: mean 0.50 %, max 1.12 %.
@@ -60,7 +54,7 @@ TEST_F(SimulatedWalks, ShortScenarioPdrOnlyMatchesItsBaseline) {
 TEST_F(SimulatedWalks, EveryShippedScenarioGenerates) {
   for (const char* sc : {"short", "trail", "building", "tunnel"}) {
     const std::string out = (dir_ / sc).string();
-    const std::string sim = capture(cli() + " simulate --scenario " + PDRNAV_CONFIG_DIR + "/scenarios/" + sc +
+    const std::string sim = capture(std::string("simulate --scenario ") + PDRNAV_CONFIG_DIR + "/scenarios/" + sc +
                                     ".yaml --output " + out + " --seed 7 --json");
     EXPECT_GT(json_number(sim, "footfalls"), 100.0) << sc;
     EXPECT_GT(fs::file_size(fs::path(out) / "imu.csv"), 1000u) << sc;

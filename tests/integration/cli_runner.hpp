@@ -1,0 +1,37 @@
+#pragma once
+// Running the pdrnav binary from integration tests, and reading numbers back from its --json.
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace pdrnav::testing {
+
+struct CliRun {
+  int status = -1;      // exit code, -1 if it did not exit normally
+  std::string output;   // stdout and stderr
+};
+
+inline CliRun run_cli(const std::string& args) {
+  CliRun r;
+  const std::string cmd = std::string("'") + PDRNAV_CLI + "' " + args + " 2>&1";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+// The number after the first "key": in our own flat --json output (NaN if absent).
+inline double json_number(const std::string& json, const std::string& key) {
+  const auto at = json.find("\"" + key + "\":");
+  if (at == std::string::npos) return std::nan("");
+  return std::stod(json.substr(at + key.size() + 3));
+}
+
+}  // namespace pdrnav::testing
