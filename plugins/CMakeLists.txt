@@ -3,3 +3,4 @@
 # installed into lib/pdrnav/plugins. example-external/ is deliberately not added: it builds
 # against the installed SDK only (see docs/plugin-guide.md).
 add_subdirectory(testing)
+add_subdirectory(magnetometer)

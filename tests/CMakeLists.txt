@@ -21,6 +21,10 @@ function(pdrnav_test_binary name)
 endfunction()
 
 pdrnav_test_binary(unit)
+# The magnetometer module's estimation library is tested as a library (test_mag_*.cpp).
+if(TARGET pdrnav_unit_tests)
+  target_link_libraries(pdrnav_unit_tests PRIVATE pdrnav::magnetometer)
+endif()
 pdrnav_test_binary(integration)
 pdrnav_test_binary(abi)
 

@@ -2,7 +2,7 @@ find_package(benchmark REQUIRED)
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(sources)
   add_executable(pdrnav_bench ${sources})
-  target_link_libraries(pdrnav_bench PRIVATE pdrnav::framework benchmark::benchmark)
+  target_link_libraries(pdrnav_bench PRIVATE pdrnav::framework pdrnav::magnetometer benchmark::benchmark)
   target_compile_definitions(pdrnav_bench PRIVATE PDRNAV_TEST_DATA_DIR="${PDRNAV_TEST_DATA_DIR}"
     PDRNAV_CONFIG_DIR="${PDRNAV_CONFIG_DIR}")
   # `cmake --build build --target bench` runs it.

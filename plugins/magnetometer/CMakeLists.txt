@@ -1,0 +1,23 @@
+# The magnetometer module's estimation code, apart from its plugin glue (next):
+#  - calibration (paper sections 2.1 and 3, Eqs. 1-15): plane fit, robust tilted-ellipse fit,
+#    the calibration value type and its acceptance gates;
+#  - disturbance detection (section 4.1) and the heading Kalman filter (4.2, Eqs. 16-22).
+# A static, PIC, hidden-visibility library so the plugin .so can link it (and Ceres, a static
+# archive) privately and export only its entry point; the tests and `pdrnav calibrate` link
+# it directly.
+find_package(Ceres 2.1 REQUIRED)
+
+add_library(pdrnav_magnetometer STATIC
+  src/plane_fit.cpp
+  src/ellipse_fit.cpp
+  src/magnetometer_calibration.cpp
+  src/calibration_gates.cpp
+  src/disturbance_detector.cpp
+  src/heading_filter.cpp)
+add_library(pdrnav::magnetometer ALIAS pdrnav_magnetometer)
+target_include_directories(pdrnav_magnetometer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pdrnav_magnetometer PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres)
+set_target_properties(pdrnav_magnetometer PROPERTIES
+  POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
