@@ -81,7 +81,8 @@ void PluginHostServices::log_cb(void* ctx, std::int32_t level, const char* messa
   }
 }
 
-std::int32_t PluginHostServices::number_cb(void* ctx, const char* key, double* value) noexcept {
+template <typename Read>
+std::int32_t PluginHostServices::config_value(void* ctx, const char* key, Read read) noexcept {
   try {
     auto& s = self(ctx);
     std::string last;
@@ -90,8 +91,7 @@ std::int32_t PluginHostServices::number_cb(void* ctx, const char* key, double* v
     if (wrong) return PDRNAV_CONFIG_WRONG_TYPE;
     if (!node || !node->has(last)) return PDRNAV_CONFIG_ABSENT;
     try {
-      const double v = node->number(last, 0.0);
-      if (value) *value = v;
+      read(s, *node, last);
       return PDRNAV_CONFIG_FOUND;
     } catch (const ConfigError& e) {
       s.record_config_problem(e.what());
@@ -100,48 +100,28 @@ std::int32_t PluginHostServices::number_cb(void* ctx, const char* key, double* v
   } catch (...) {
     return PDRNAV_CONFIG_ABSENT;
   }
+}
+
+std::int32_t PluginHostServices::number_cb(void* ctx, const char* key, double* value) noexcept {
+  return config_value(ctx, key, [value](PluginHostServices&, const ConfigNode& node, const std::string& k) {
+    const double v = node.number(k, 0.0);
+    if (value) *value = v;
+  });
 }
 
 std::int32_t PluginHostServices::text_cb(void* ctx, const char* key, const char** value) noexcept {
-  try {
-    auto& s = self(ctx);
-    std::string last;
-    bool wrong = false;
-    const ConfigNode* node = key ? s.section_for(key, last, wrong) : nullptr;
-    if (wrong) return PDRNAV_CONFIG_WRONG_TYPE;
-    if (!node || !node->has(last)) return PDRNAV_CONFIG_ABSENT;
-    try {
-      s.texts_.push_back(node->text(last, ""));
-      if (value) *value = s.texts_.back().c_str();
-      return PDRNAV_CONFIG_FOUND;
-    } catch (const ConfigError& e) {
-      s.record_config_problem(e.what());
-      return PDRNAV_CONFIG_WRONG_TYPE;
-    }
-  } catch (...) {
-    return PDRNAV_CONFIG_ABSENT;
-  }
+  return config_value(ctx, key, [value](PluginHostServices& s, const ConfigNode& node, const std::string& k) {
+    // Kept alive until destroy(): the ABI promises returned strings outlive the call.
+    s.texts_.push_back(node.text(k, ""));
+    if (value) *value = s.texts_.back().c_str();
+  });
 }
 
 std::int32_t PluginHostServices::boolean_cb(void* ctx, const char* key, std::int32_t* value) noexcept {
-  try {
-    auto& s = self(ctx);
-    std::string last;
-    bool wrong = false;
-    const ConfigNode* node = key ? s.section_for(key, last, wrong) : nullptr;
-    if (wrong) return PDRNAV_CONFIG_WRONG_TYPE;
-    if (!node || !node->has(last)) return PDRNAV_CONFIG_ABSENT;
-    try {
-      const bool v = node->boolean(last, false);
-      if (value) *value = v ? 1 : 0;
-      return PDRNAV_CONFIG_FOUND;
-    } catch (const ConfigError& e) {
-      s.record_config_problem(e.what());
-      return PDRNAV_CONFIG_WRONG_TYPE;
-    }
-  } catch (...) {
-    return PDRNAV_CONFIG_ABSENT;
-  }
+  return config_value(ctx, key, [value](PluginHostServices&, const ConfigNode& node, const std::string& k) {
+    const bool v = node.boolean(k, false);
+    if (value) *value = v ? 1 : 0;
+  });
 }
 
 double PluginHostServices::data_time_cb(void* ctx) noexcept { return self(ctx).data_time_; }

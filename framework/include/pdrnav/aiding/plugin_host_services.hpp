@@ -50,6 +50,9 @@ class PluginHostServices {
   void record_config_problem(const std::string& what);
 
   static void log_cb(void* ctx, std::int32_t level, const char* message) noexcept;
+  // The common path of the typed config callbacks: resolve the dotted key, then `read`.
+  template <typename Read>
+  static std::int32_t config_value(void* ctx, const char* key, Read read) noexcept;
   static std::int32_t number_cb(void* ctx, const char* key, double* value) noexcept;
   static std::int32_t text_cb(void* ctx, const char* key, const char** value) noexcept;
   static std::int32_t boolean_cb(void* ctx, const char* key, std::int32_t* value) noexcept;
