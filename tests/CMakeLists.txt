@@ -26,6 +26,10 @@ if(TARGET pdrnav_unit_tests)
   target_link_libraries(pdrnav_unit_tests PRIVATE pdrnav::magnetometer)
 endif()
 pdrnav_test_binary(integration)
+# `pdrnav calibrate`'s output file is read back with the library.
+if(TARGET pdrnav_integration_tests)
+  target_link_libraries(pdrnav_integration_tests PRIVATE pdrnav::magnetometer)
+endif()
 pdrnav_test_binary(abi)
 
 # Plugin ABI tests: they load the test plugins and the broken fixtures from the build tree.

@@ -6,6 +6,8 @@
 # archive) privately and export only its entry point; the tests and `pdrnav calibrate` link
 # it directly.
 find_package(Ceres 2.1 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(ZLIB REQUIRED)
 
 add_library(pdrnav_magnetometer STATIC
   src/plane_fit.cpp
@@ -13,10 +15,11 @@ add_library(pdrnav_magnetometer STATIC
   src/magnetometer_calibration.cpp
   src/calibration_gates.cpp
   src/disturbance_detector.cpp
-  src/heading_filter.cpp)
+  src/heading_filter.cpp
+  src/calibration_store.cpp)
 add_library(pdrnav::magnetometer ALIAS pdrnav_magnetometer)
 target_include_directories(pdrnav_magnetometer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pdrnav_magnetometer PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres)
+target_link_libraries(pdrnav_magnetometer PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres yaml-cpp ZLIB::ZLIB)
 set_target_properties(pdrnav_magnetometer PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden

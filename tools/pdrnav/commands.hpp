@@ -13,5 +13,6 @@ void add_convert_command(CLI::App& app);
 void add_plugins_command(CLI::App& app);
 void add_igrf_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
+void add_calibrate_command(CLI::App& app);
 
 }  // namespace pdrnav::cli

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   pdrnav::cli::add_plugins_command(app);
   pdrnav::cli::add_igrf_command(app);
   pdrnav::cli::add_simulate_command(app);
+  pdrnav::cli::add_calibrate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
