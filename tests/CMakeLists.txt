@@ -12,6 +12,7 @@ function(pdrnav_test_binary name)
   endif()
   add_executable(pdrnav_${name}_tests ${sources})
   target_link_libraries(pdrnav_${name}_tests PRIVATE pdrnav::framework GTest::gtest_main)
+  target_include_directories(pdrnav_${name}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
   target_compile_definitions(pdrnav_${name}_tests PRIVATE
     PDRNAV_TEST_DATA_DIR="${PDRNAV_TEST_DATA_DIR}"
     PDRNAV_CONFIG_DIR="${PDRNAV_CONFIG_DIR}"

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "pdrnav/eval/track_file.hpp"
+#include "scratch_dir_test.hpp"
 
 namespace {
 
@@ -23,20 +24,8 @@ struct Result {
   std::string stderr_text;
 };
 
-class CliBadInput : public ::testing::Test {
+class CliBadInput : public pdrnav::testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("pdrnav-cli-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
 
   Result run(const std::string& args) {
     const std::string err = (dir_ / "stderr.txt").string();
@@ -76,7 +65,6 @@ class CliBadInput : public ::testing::Test {
     return s;
   }
 
-  fs::path dir_;
 };
 
 constexpr const char* kHeader = "t,gx,gy,gz,ax,ay,az\n";

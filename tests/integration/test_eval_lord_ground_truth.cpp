@@ -2,6 +2,8 @@
 // synthesized from it (real tracks come from `pdrnav run`, tested elsewhere).
 #include <gtest/gtest.h>
 
+#include "scratch_dir_test.hpp"
+
 #include "cli_runner.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
@@ -49,16 +51,8 @@ using Run = pdrnav::testing::CliRun;
 using pdrnav::testing::json_number;
 using pdrnav::testing::run_cli;
 
-class EvaluateCli : public ::testing::Test {
+class EvaluateCli : public pdrnav::testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           ("pdrnav_evaluate_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-            std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
 
   // The walk's GCPs rotated (and mirrored) into a navigation frame, one row per stride, with
   // the extra columns a real track has.
@@ -77,7 +71,6 @@ class EvaluateCli : public ::testing::Test {
     return path;
   }
 
-  fs::path dir_;
 };
 
 }  // namespace

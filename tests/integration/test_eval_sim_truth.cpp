@@ -2,6 +2,8 @@
 // simulator itself is tested elsewhere): JSON and table, --align, and bad input.
 #include <gtest/gtest.h>
 
+#include "scratch_dir_test.hpp"
+
 #include "cli_runner.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
@@ -27,17 +29,13 @@ struct CliResult {
 // Top-level keys come before "contexts", so the first occurrence is the top-level one.
 using pdrnav::testing::json_number;
 
-class EvaluateTruthCli : public ::testing::Test {
+class EvaluateTruthCli : public pdrnav::testing::ScratchDirTest {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           ("pdrnav_evaluate_truth_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-            std::to_string(::getpid()));
-    fs::create_directories(dir_ / "sim");
+    ScratchDirTest::SetUp();
+    std::filesystem::create_directories(dir_ / "sim");
     write_sim();
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   std::string sim() const { return (dir_ / "sim").string(); }
 
@@ -110,7 +108,6 @@ class EvaluateTruthCli : public ::testing::Test {
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   }
 
-  fs::path dir_;
 };
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_runner.hpp"
+#include "scratch_dir_test.hpp"
 #include <unistd.h>
 
 #include <cstdio>
@@ -25,15 +26,7 @@ std::string capture(const std::string& args) {
   return r.output;
 }
 
-class SimulatedWalks : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("pdrnav-sim-" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
+using SimulatedWalks = pdrnav::testing::ScratchDirTest;
 
 TEST_F(SimulatedWalks, ShortScenarioPdrOnlyMatchesItsBaseline) {
   const std::string out = (dir_ / "short").string();

@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+
+#include "scratch_dir_test.hpp"
 #include <unistd.h>
 
 #include <cmath>
@@ -20,23 +22,10 @@ namespace {
 namespace fs = std::filesystem;
 
 // A scratch directory per test, removed afterwards.
-class EvalReaders : public ::testing::Test {
+class EvalReaders : public pdrnav::testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(::testing::TempDir()) /
-           (std::string("pdrnav_eval_") + info->name() + "_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
 
-  std::string write(const std::string& name, const std::string& content) {
-    const auto path = (dir_ / name).string();
-    std::ofstream(path, std::ios::binary) << content;
-    return path;
-  }
 
-  fs::path dir_;
 };
 
 // Runs f, expects an InputError at `line` whose message names the file, the line and `what`.

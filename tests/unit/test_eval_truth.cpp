@@ -1,6 +1,8 @@
 // Reading and scoring against `pdrnav simulate` truth (truth.csv, footfalls.csv, meta.json) on
 // small synthetic walks.
 #include <gtest/gtest.h>
+
+#include "scratch_dir_test.hpp"
 #include <unistd.h>
 
 #include <cmath>
@@ -77,28 +79,15 @@ std::vector<TrackRow> track(double deg, double heading_offset = 0.0, double dz =
   return rows;
 }
 
-class EvalTruth : public ::testing::Test {
+class EvalTruth : public pdrnav::testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(::testing::TempDir()) /
-           (std::string("pdrnav_truth_") + info->name() + "_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
 
-  std::string write(const std::string& name, const std::string& content) {
-    const auto path = (dir_ / name).string();
-    std::ofstream(path, std::ios::binary) << content;
-    return path;
-  }
   std::string write_sim() {
     write("truth.csv", truth_csv());
     write("footfalls.csv", footfalls_csv());
     return dir_.string();
   }
 
-  fs::path dir_;
 };
 
 void expect_input_error(const std::function<void()>& f, const std::string& path, std::size_t line,

@@ -2,6 +2,8 @@
 // a write cut off midway (the good file survives), a future version, a missing file.
 #include <gtest/gtest.h>
 
+#include "scratch_dir_test.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -40,17 +42,12 @@ std::string slurp(const fs::path& p) {
 
 void spit(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
-class CalibrationStore : public ::testing::Test {
+class CalibrationStore : public pdrnav::testing::ScratchDirTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("pdrnav_calstore_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    ScratchDirTest::SetUp();
     file_ = (dir_ / "mag.yaml").string();
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
   std::string file_;
 };
 
