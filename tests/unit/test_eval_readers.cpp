@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "input_error_expectations.hpp"
 #include "scratch_dir_test.hpp"
 #include <unistd.h>
 
@@ -28,21 +29,7 @@ class EvalReaders : public pdrnav::testing::ScratchDirTest {
 
 };
 
-// Runs f, expects an InputError at `line` whose message names the file, the line and `what`.
-void expect_input_error(const std::function<void()>& f, const std::string& path, std::size_t line,
-                        const std::string& what) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError, expected line " << line << ": " << what;
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), path);
-    EXPECT_EQ(e.line(), line) << e.what();
-    const std::string prefix = line == 0 ? path + ": " : path + ":" + std::to_string(line) + ": ";
-    EXPECT_EQ(std::string(e.what()).rfind(prefix, 0), 0u) << e.what();
-    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
-  }
-}
+using pdrnav::testing::expect_input_error;
 
 }  // namespace
 

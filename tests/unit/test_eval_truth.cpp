@@ -2,6 +2,7 @@
 // small synthetic walks.
 #include <gtest/gtest.h>
 
+#include "input_error_expectations.hpp"
 #include "scratch_dir_test.hpp"
 #include <unistd.h>
 
@@ -90,17 +91,7 @@ class EvalTruth : public pdrnav::testing::ScratchDirTest {
 
 };
 
-void expect_input_error(const std::function<void()>& f, const std::string& path, std::size_t line,
-                        const std::string& what) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError, expected line " << line << ": " << what;
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), path);
-    EXPECT_EQ(e.line(), line) << e.what();
-    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-  }
-}
+using pdrnav::testing::expect_input_error;
 
 const ContextScore& context(const TruthScore& s, const std::string& name) {
   for (const auto& c : s.contexts) {
