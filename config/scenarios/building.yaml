@@ -6,6 +6,8 @@ name: building
 seed: 1
 site: {latitude_deg: -31.9505, longitude_deg: 115.8605, altitude_m: 15, date: 2025-08-16}
 start_heading_deg: 35
+# The same boot sensor on every walk: a calibration saved on one walk fits the next.
+magnetometer: {sensor_seed: 7}
 segments:
   - {type: circle, radius_m: 3, turns: 1, direction: left, speed_mps: 1.0, context: outdoor}
   - {type: stop, duration_s: 3}

@@ -9,7 +9,8 @@
 #          start_still_s, end_still_s}
 #   imu: {errors: true, gyro: {...}, accel: {...}}       (defaults: Memsense nIMU)
 #   magnetometer: {errors, noise_uT, hard_iron_uT | hard_iron_sigma_uT, soft_iron_sigma,
-#                  misalignment_deg, range_uT, lsb_uT}
+#                  misalignment_deg, range_uT, lsb_uT, sensor_seed (iron and misalignment
+#                  from this seed alone: the same sensor for every --seed)}
 #   segments: list of {type: straight|arc|circle|waypoints|trail|stairs|stop, context, speed_mps, ...}
 #   anomalies: list of {type: dipole|dipole_field|rail, name, ...}
 name: short

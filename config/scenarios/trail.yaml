@@ -5,6 +5,8 @@ name: trail
 seed: 1
 site: {latitude_deg: 32.9645, longitude_deg: -116.5785, altitude_m: 1500, date: 2025-10-01}
 start_heading_deg: 340
+# The same boot sensor on every walk: a calibration saved on one walk fits the next.
+magnetometer: {sensor_seed: 7}
 segments:
   - {type: straight, length_m: 25, context: outdoor}
   - {type: circle, radius_m: 3.5, turns: 1, direction: right, speed_mps: 1.0}

@@ -6,6 +6,8 @@ name: tunnel
 seed: 1
 site: {latitude_deg: 47.3769, longitude_deg: 8.5417, altitude_m: 420, date: 2025-08-16}
 start_heading_deg: 80
+# The same boot sensor on every walk: a calibration saved on one walk fits the next.
+magnetometer: {sensor_seed: 7}
 segments:
   - {type: circle, radius_m: 3, turns: 2, direction: right, speed_mps: 1.0, context: outdoor}
   - {type: stop, duration_s: 5}

@@ -23,6 +23,9 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 const std::string kFixtures = PDRNAV_FIXTURE_DIR;
 const std::string kPlugins = PDRNAV_PLUGIN_DIR;
+// "1.1": this host's ABI, as the loader prints it; the fixtures are one major or minor off it.
+const std::string kHostAbi = std::to_string(PDRNAV_ABI_MAJOR) + "." + std::to_string(PDRNAV_ABI_MINOR);
+const std::string kWrongMajor = "plugin ABI " + std::to_string(PDRNAV_ABI_MAJOR + 1) + ".0, host ABI " + kHostAbi;
 
 std::vector<std::unique_ptr<HeadingAid>> load(const std::string& yaml, std::vector<std::string>& warnings,
                                               PluginLogSink sink = {}) {
@@ -65,14 +68,14 @@ Footfall some_footfall() {
 TEST(PluginAbi, WrongMajorIsRefusedNamingBothVersions) {
   const std::string e = load_error(one_instance("old", "      library: " + fixture("wrong_major") + "\n"));
   EXPECT_HAS(e, "mem.yaml:4: heading aid 'old': ");
-  EXPECT_HAS(e, "plugin ABI 2.0, host ABI 1.0");
+  EXPECT_HAS(e, kWrongMajor);
   EXPECT_EQ(e.find('\n'), std::string::npos);
 }
 
 TEST(PluginAbi, NewerMinorIsRefusedNamingBothVersions) {
   const std::string e = load_error(one_instance("future", "      library: " + fixture("newer_minor") + "\n"));
   EXPECT_HAS(e, "heading aid 'future'");
-  EXPECT_HAS(e, "plugin ABI 1.1, host ABI 1.0");
+  EXPECT_HAS(e, "plugin ABI " + std::to_string(PDRNAV_ABI_MAJOR) + "." + std::to_string(PDRNAV_ABI_MINOR + 1) + ", host ABI " + kHostAbi);
   EXPECT_HAS(e, "needs a newer pdrnav");
 }
 
@@ -128,7 +131,7 @@ TEST(PluginAbi, TestPluginsReportTheirDescriptors) {
   EXPECT_EQ(null->info().version, "1.0.0");
   EXPECT_EQ(null->info().license, "MIT");
   EXPECT_EQ(null->info().abi_major, 1u);
-  EXPECT_EQ(null->info().abi_minor, 0u);
+  EXPECT_EQ(null->info().abi_minor, static_cast<std::uint32_t>(PDRNAV_ABI_MINOR));
   EXPECT_TRUE(null->info().contexts.empty());
   EXPECT_FALSE(null->info().description.empty());
   const auto fixed = registry.for_type("fixed-offset");
@@ -144,7 +147,7 @@ TEST(PluginAbi, NullPluginSaysNothing) {
   EXPECT_EQ(aids[0]->type(), "null");
   aids[0]->seed(0.5, 0.01);  // NULL seed / set_active are optional hooks
   aids[0]->set_active(true);
-  const auto out = aids[0]->on_footfall(some_footfall(), {}, 1.0, 0.01);
+  const auto out = aids[0]->on_footfall(some_footfall(), {}, 1.0, 0.01, false);
   EXPECT_EQ(out.kind, HeadingOutput::Kind::none);
   ASSERT_EQ(out.values.size(), 1u);
   EXPECT_EQ(out.values[0].first, "footfalls");
@@ -157,7 +160,7 @@ TEST(PluginAbi, FixedOffsetReturnsItsCorrection) {
   aids[0]->set_active(true);
   aids[0]->seed(90 * kDeg, 0.01);
   const std::vector<ImuSample> samples(7);
-  const auto out = aids[0]->on_footfall(some_footfall(), samples, 1.0, 0.01);
+  const auto out = aids[0]->on_footfall(some_footfall(), samples, 1.0, 0.01, false);
   EXPECT_EQ(out.kind, HeadingOutput::Kind::heading_correction);
   EXPECT_NEAR(out.heading_rad, -10 * kDeg, 1e-12);  // wrapped to (-pi, pi]
   EXPECT_NEAR(out.variance_rad2, 4 * kDeg * kDeg, 1e-15);
@@ -173,7 +176,7 @@ TEST(PluginAbi, NanOutputIsAnErrorNamingTheInstance) {
   auto aids = load(one_instance("wild", "      library: " + fixture("misbehaving") + "\n      params: {mode: nan}\n"));
   ASSERT_EQ(aids.size(), 1u);
   try {
-    aids[0]->on_footfall(some_footfall(), {}, 0.0, 0.01);
+    aids[0]->on_footfall(some_footfall(), {}, 0.0, 0.01, false);
     FAIL() << "NaN accepted";
   } catch (const PluginError& e) {
     EXPECT_EQ(e.instance(), "wild");
@@ -184,13 +187,13 @@ TEST(PluginAbi, NanOutputIsAnErrorNamingTheInstance) {
 
 TEST(PluginAbi, InfiniteVarianceIsAnError) {
   auto aids = load(one_instance("wild", "      library: " + fixture("misbehaving") + "\n      params: {mode: inf_variance}\n"));
-  EXPECT_THROW(aids[0]->on_footfall(some_footfall(), {}, 0.0, 0.01), PluginError);
+  EXPECT_THROW(aids[0]->on_footfall(some_footfall(), {}, 0.0, 0.01, false), PluginError);
 }
 
 TEST(PluginAbi, ExceptionsInCallsBecomeErrorsWithTheirMessage) {
   auto aids = load(one_instance("wild", "      library: " + fixture("misbehaving") + "\n      params: {mode: throw}\n"));
   try {
-    aids[0]->on_footfall(some_footfall(), {}, 0.0, 0.01);
+    aids[0]->on_footfall(some_footfall(), {}, 0.0, 0.01, false);
     FAIL() << "a throwing on_footfall passed";
   } catch (const PluginError& e) {
     EXPECT_HAS(std::string(e.what()), "heading aid 'wild'");
@@ -212,7 +215,7 @@ TEST(PluginAbi, OptionalInstanceFailureIsAWarningAndLoadingGoesOn) {
   EXPECT_EQ(aids[0]->instance_name(), "fixed");
   ASSERT_EQ(warnings.size(), 2u);
   EXPECT_HAS(warnings[0], "mem.yaml:4: heading aid 'broken': ");
-  EXPECT_HAS(warnings[0], "plugin ABI 2.0, host ABI 1.0");
+  EXPECT_HAS(warnings[0], kWrongMajor);
   EXPECT_HAS(warnings[1], "heading aid 'missing'");
   EXPECT_HAS(warnings[1], "optional instance: going on without it");
 }
@@ -232,7 +235,7 @@ TEST(PluginAbi, InstancesOfOneLibraryShareOneHandleInAnyDestructionOrder) {
     EXPECT_EQ(lib.use_count(), 2);  // only the instances hold it
     aids[order].reset();
     HeadingAid& survivor = *aids[1 - order];
-    const auto out = survivor.on_footfall(some_footfall(), {}, 0.0, 0.01);
+    const auto out = survivor.on_footfall(some_footfall(), {}, 0.0, 0.01, false);
     EXPECT_NEAR(out.heading_rad, (order == 0 ? 2 : 1) * kDeg, 1e-12);
     EXPECT_FALSE(lib.expired());
     aids.clear();
@@ -279,7 +282,7 @@ TEST(PluginAbi, CliListsPluginsAndSaysWhyOthersAreRefused) {
   ASSERT_EQ(::pclose(p), 0) << out;
   EXPECT_HAS(out, "\"name\":\"fixed-offset\"");
   EXPECT_HAS(out, "\"name\":\"null\"");
-  EXPECT_HAS(out, "\"error\":\"plugin ABI 2.0, host ABI 1.0");
+  EXPECT_HAS(out, "\"error\":\"" + kWrongMajor);
   EXPECT_HAS(out, "\"error\":\"no entry point");
 }
 

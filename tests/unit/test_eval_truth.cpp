@@ -189,6 +189,9 @@ TEST_F(EvalTruth, FootfallsFile) {
   EXPECT_EQ(f[0].context, "outdoor");
   EXPECT_DOUBLE_EQ(f[15].y, 6.0);
   EXPECT_EQ(f[15].context, "indoor");
+  // A file from before the anomaly columns: no anomaly truth.
+  EXPECT_TRUE(std::isnan(f[0].anomaly_uT));
+  EXPECT_TRUE(std::isnan(f[15].anomaly_heading_deg));
 
   const std::string head = "index,t,x,y,z,heading_deg,context\n";
   EXPECT_TRUE(read_sim_footfalls_csv(write("none.csv", head)).empty());
@@ -202,6 +205,42 @@ TEST_F(EvalTruth, FootfallsFile) {
   const auto text = write("d.csv", head + "0,1,0,0,0,north,x\n");
   expect_input_error([&] { read_sim_footfalls_csv(text); }, text, 2,
                      "column 'heading_deg': 'north' is not a number");
+}
+
+TEST_F(EvalTruth, FootfallsAnomalyColumns) {
+  // As `pdrnav simulate` writes them; by name, so their position does not matter.
+  const auto path = write("footfalls.csv",
+                          "index,t,x,y,z,heading_deg,context,anomaly_uT,anomaly_heading_deg\n"
+                          "0,1,0,0,0,90,outdoor,0.0000,0.0000\n"
+                          "1,2,1,0,0,90,outdoor,12.5,180\n");
+  const auto f = read_sim_footfalls_csv(path);
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_EQ(f[0].anomaly_uT, 0.0);
+  EXPECT_EQ(f[0].anomaly_heading_deg, 0.0);
+  EXPECT_DOUBLE_EQ(f[1].anomaly_uT, 12.5);
+  EXPECT_DOUBLE_EQ(f[1].anomaly_heading_deg, 180.0);
+  const auto moved = read_sim_footfalls_csv(
+      write("moved.csv", "anomaly_heading_deg,index,t,x,y,z,heading_deg,anomaly_uT,context\n3.5,0,1,0,0,0,0,2,x\n"));
+  ASSERT_EQ(moved.size(), 1u);
+  EXPECT_DOUBLE_EQ(moved[0].anomaly_uT, 2.0);
+  EXPECT_DOUBLE_EQ(moved[0].anomaly_heading_deg, 3.5);
+
+  const std::string head = "index,t,x,y,z,heading_deg,context,anomaly_uT,anomaly_heading_deg\n";
+  const auto alone = write("a.csv", "index,t,x,y,z,heading_deg,context,anomaly_uT\n0,1,0,0,0,0,x,1\n");
+  expect_input_error([&] { read_sim_footfalls_csv(alone); }, alone, 1,
+                     "missing column 'anomaly_heading_deg'");
+  const auto other = write("b.csv", "index,t,x,y,z,heading_deg,context,anomaly_heading_deg\n0,1,0,0,0,0,x,1\n");
+  expect_input_error([&] { read_sim_footfalls_csv(other); }, other, 1, "missing column 'anomaly_uT'");
+  const auto negative = write("c.csv", head + "0,1,0,0,0,0,x,1,2\n1,2,0,0,0,0,x,-0.5,2\n");
+  expect_input_error([&] { read_sim_footfalls_csv(negative); }, negative, 3, "column 'anomaly_uT': negative");
+  const auto wide = write("d.csv", head + "0,1,0,0,0,0,x,1,180.5\n");
+  expect_input_error([&] { read_sim_footfalls_csv(wide); }, wide, 2,
+                     "column 'anomaly_heading_deg': outside [0, 180]");
+  const auto empty = write("e.csv", head + "0,1,0,0,0,0,x,,2\n");
+  expect_input_error([&] { read_sim_footfalls_csv(empty); }, empty, 2, "column 'anomaly_uT'");
+  const auto nan = write("f.csv", head + "0,1,0,0,0,0,x,1,nan\n");
+  expect_input_error([&] { read_sim_footfalls_csv(nan); }, nan, 2,
+                     "column 'anomaly_heading_deg': 'nan' is not a finite");
 }
 
 TEST_F(EvalTruth, SeedIsReadMinimally) {

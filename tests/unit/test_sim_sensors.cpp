@@ -1,5 +1,6 @@
 // The simulator's sensor models, outputs and scenario files: noise statistics, turn-on
-// bias, the ideal magnetometer's norm, determinism of the written files, parse errors.
+// bias, the ideal magnetometer's norm, a magnetometer fixed across seeds, determinism of the
+// written files, anomaly truth at the footfalls, parse errors.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +11,9 @@
 #include <unistd.h>
 
 #include "pdrnav/common/error.hpp"
+#include "pdrnav/eval/sim_truth.hpp"
+#include "pdrnav/sim/magnetometer_model.hpp"
+#include "pdrnav/sim/random_source.hpp"
 #include "pdrnav/sim/scenario.hpp"
 #include "pdrnav/sim/simulation_writer.hpp"
 #include "pdrnav/sim/walk_simulator.hpp"
@@ -91,6 +95,66 @@ segments:
   EXPECT_LT(worst, 1e-9);
 }
 
+// A field seen by both models of a pair: the difference of their outputs is noise only.
+constexpr double kFieldX = 20.0, kFieldY = -5.0, kFieldZ = 40.0;
+
+Eigen::Vector3d noise_of(MagnetometerModel& m) {
+  const Eigen::Vector3d b(kFieldX, kFieldY, kFieldZ);
+  return m.apply(b) - (m.misalignment() * m.soft_iron() * b + m.hard_iron_uT());
+}
+
+TEST(SimSensors, SensorSeedFixesTheMagnetometerAcrossRunSeeds) {
+  MagnetometerParameters p;
+  p.sensor_seed = 7;
+  MagnetometerModel a(p, 3), b(p, 4);
+  EXPECT_EQ(a.hard_iron_uT(), b.hard_iron_uT());
+  EXPECT_EQ(a.soft_iron(), b.soft_iron());
+  EXPECT_EQ(a.misalignment(), b.misalignment());
+  EXPECT_GT(a.hard_iron_uT().norm(), 1.0);  // 10 uT sigma: drawn, not left at zero
+  EXPECT_NE(noise_of(a), noise_of(b));      // the noise still follows the run seed
+  p.sensor_seed = 8;
+  EXPECT_NE(MagnetometerModel(p, 3).hard_iron_uT(), a.hard_iron_uT());
+
+  p.sensor_seed.reset();
+  MagnetometerModel c(p, 3), d(p, 4);
+  EXPECT_NE(c.hard_iron_uT(), d.hard_iron_uT());
+  EXPECT_NE(c.soft_iron(), d.soft_iron());
+  EXPECT_NE(c.misalignment(), d.misalignment());
+}
+
+TEST(SimSensors, WithoutSensorSeedTheDrawsAreUnchanged) {
+  // The order that runs before sensor_seed existed: hard iron (3), soft iron (6), misalignment
+  // (3), then the noise, all from one stream seeded by the run seed. Old seeds keep their walks.
+  MagnetometerParameters p;
+  p.range_uT = 0.0;
+  MagnetometerModel m(p, 5);
+  RandomSource r(5 ^ 0x5DEECE66D1234567ull);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(m.hard_iron_uT()[i], r.gaussian(p.hard_iron_sigma_uT)) << i;
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) EXPECT_EQ(m.soft_iron()(i, j), (i == j ? 1.0 : 0.0) + r.gaussian(p.soft_iron_sigma));
+  for (int i = 0; i < 3; ++i) r.gaussian();  // misalignment
+  const Eigen::Vector3d noise = noise_of(m);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(noise[i], r.gaussian(p.noise_uT), 1e-12) << i;
+}
+
+TEST(SimScenario, SensorSeedIsParsed) {
+  const auto load = [](const std::string& mag) {
+    return Scenario::parse(mag + "segments: [{type: stop, duration_s: 1}]\n", "s.yaml").magnetometer.sensor_seed;
+  };
+  EXPECT_FALSE(load(""));
+  EXPECT_EQ(load("magnetometer: {sensor_seed: 7}\n"), 7u);
+  try {
+    load("magnetometer: {sensor_seed: -1}\n");
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.yaml:1: magnetometer.sensor_seed"), std::string::npos) << e.what();
+  }
+  for (const char* name : {"trail", "building", "tunnel"}) {
+    const Scenario sc = Scenario::load(std::string(PDRNAV_CONFIG_DIR) + "/scenarios/" + name + ".yaml");
+    EXPECT_TRUE(sc.magnetometer.sensor_seed) << name;
+  }
+}
+
 TEST(SimSensors, SameSeedSameBytesOtherSeedOtherNoise) {
   const std::string scenario = std::string(PDRNAV_CONFIG_DIR) + "/scenarios/short.yaml";
   const std::string a = temp_dir("a"), b = temp_dir("b"), c = temp_dir("c");
@@ -112,7 +176,7 @@ TEST(SimSensors, SameSeedSameBytesOtherSeedOtherNoise) {
   const std::string truth = slurp(a + "/truth.csv");
   EXPECT_EQ(truth.substr(0, truth.find('\n')), "t,x,y,z,heading_deg,stance,context");
   const std::string ff = slurp(a + "/footfalls.csv");
-  EXPECT_EQ(ff.substr(0, ff.find('\n')), "index,t,x,y,z,heading_deg,context");
+  EXPECT_EQ(ff.substr(0, ff.find('\n')), "index,t,x,y,z,heading_deg,context,anomaly_uT,anomaly_heading_deg");
   for (const auto& d : {a, b, c}) std::filesystem::remove_all(d);
 }
 
@@ -144,4 +208,62 @@ TEST(SimScenario, ErrorsNameFileLineAndKey) {
   const std::string date = message("site: {date: 2025-13-45}\nsegments: [{type: stop, duration_s: 1}]\n");
   EXPECT_NE(date.find("bad.yaml:1: site.date"), std::string::npos) << date;
   EXPECT_NE(message("segments: []\n").find("bad.yaml:1: segments"), std::string::npos);
+}
+
+namespace {
+
+// footfalls.csv of a 40 m straight walk, ideal sensors, with `anomalies` (YAML) added, read
+// back with pdrnav's truth reader; path_m of each footstep alongside.
+std::vector<eval::SimFootfall> footfalls(const std::string& anomalies, const std::string& name,
+                                         std::vector<double>& path_m) {
+  const Scenario sc = Scenario::parse("gait: {start_still_s: 2, end_still_s: 1}\n"
+                                      "segments: [{type: straight, length_m: 40}]\n" + anomalies,
+                                      name + ".yaml");
+  SimulationOptions o;
+  o.ideal = true;
+  WalkSimulator sim(sc, o);
+  const std::string dir = temp_dir(name);
+  SimulationWriter::run(sim, dir);
+  path_m.clear();
+  for (const Footstep& f : sim.footsteps()) path_m.push_back(f.path_m);
+  auto rows = eval::read_sim_footfalls_csv(dir + "/footfalls.csv");
+  std::filesystem::remove_all(dir);
+  return rows;
+}
+
+}  // namespace
+
+TEST(SimSensors, FootfallsCarryTheAnomalyTruth) {
+  std::vector<double> path;
+  // A strong dipole 0.3 m under the path at 20 m; it falls to 0.1 uT within ~5 m.
+  const auto rows = footfalls("anomalies: [{type: dipole, at_path_m: 20, depth_m: 0.3, moment_Am2: [20, 0, 80]}]\n",
+                              "anomaly", path);
+  ASSERT_EQ(rows.size(), path.size());
+  double near_uT = 0, near_deg = 0, far_uT = 0;
+  int near = 0, far = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    ASSERT_FALSE(std::isnan(rows[i].anomaly_uT)) << i;
+    EXPECT_GE(rows[i].anomaly_heading_deg, 0.0);
+    EXPECT_LE(rows[i].anomaly_heading_deg, 180.0);
+    const double d = std::abs(path[i] - 20.0);
+    if (d < 1.0) {
+      near_uT = std::max(near_uT, rows[i].anomaly_uT);
+      near_deg = std::max(near_deg, rows[i].anomaly_heading_deg);
+      ++near;
+    } else if (d > 10.0) {
+      far_uT = std::max(far_uT, rows[i].anomaly_uT);
+      EXPECT_EQ(rows[i].anomaly_heading_deg, 0.0) << i;
+      ++far;
+    }
+  }
+  ASSERT_GT(near, 0);
+  ASSERT_GT(far, 10);
+  EXPECT_GT(near_uT, 10.0);
+  EXPECT_GT(near_deg, 5.0);
+  EXPECT_EQ(far_uT, 0.0);  // outside the dipole's extent: not evaluated at all
+
+  for (const auto& r : footfalls("", "no_anomaly", path)) {
+    EXPECT_EQ(r.anomaly_uT, 0.0) << r.index;
+    EXPECT_EQ(r.anomaly_heading_deg, 0.0) << r.index;
+  }
 }

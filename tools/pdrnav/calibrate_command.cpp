@@ -46,14 +46,6 @@ struct Point {
   Eigen::Vector3d level = Eigen::Vector3d::Zero();  // tilt-compensated field, uT
 };
 
-// Ry(pitch) Rx(roll) m: the body vector in the level frame of the footfall (ZYX Euler).
-Eigen::Vector3d level(const Eigen::Vector3d& m, double roll, double pitch) {
-  const double cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(pitch), sp = std::sin(pitch);
-  const double y = cr * m.y() - sr * m.z();
-  const double z = sr * m.y() + cr * m.z();
-  return {cp * m.x() + sp * z, y, -sp * m.x() + cp * z};
-}
-
 std::vector<Point> collect(const CalibrateOptions& o, const SensorProfile& profile, const RunConfig& config) {
   ImuLogReader reader(o.input, profile);
   PdrCore core(effective_pdr_parameters(config, profile));
@@ -64,7 +56,7 @@ std::vector<Point> collect(const CalibrateOptions& o, const SensorProfile& profi
   auto take = [&](const Footfall& f) {
     ++footfalls;
     if (f.has_mag && f.t >= o.from && f.t <= o.to)
-      points.push_back({f.t, level(f.mean_mag, f.accel_roll_rad, f.accel_pitch_rad)});
+      points.push_back({f.t, mag::level(f.mean_mag, {f.accel_roll_rad, f.accel_pitch_rad})});
   };
   ImuSample s;
   while (reader.next(s)) {

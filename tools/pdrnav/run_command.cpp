@@ -13,8 +13,8 @@ namespace pdrnav::cli {
 namespace {
 
 struct RunOptions {
-  std::string config, input, sensor, output, context;
-  bool json = false, skip_bad_rows = false, no_progress = false;
+  std::string config, input, sensor, output, context, site, aid_log;
+  bool json = false, skip_bad_rows = false, no_progress = false, verbose = false;
 };
 
 void print_summary(std::FILE* out, const RunRequest& req, const RunSummary& s) {
@@ -94,18 +94,33 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--output", opt->output, "Track CSV to write, one row per footfall ('-' = stdout)")->required();
   cmd->add_option("--context", opt->context,
                   "Context timeline for a replay: TIME:CONTEXT,... in s from the first sample, e.g. 0:outdoor,600:indoor");
+  cmd->add_option("--aid-log", opt->aid_log,
+                  "CSV of what every heading aid said at every footfall (heading, sigma, flags, status, values)");
+  cmd->add_option("--site", opt->site,
+                  "Where and when, for IGRF-14 declination and field: LAT,LON,ALT_M,DATE (deg, deg, m, YYYY-MM-DD); "
+                  "overrides the config's site");
   cmd->add_flag("--json", opt->json, "Print the summary as one JSON object");
   cmd->add_flag("--skip-bad-rows", opt->skip_bad_rows, "Skip malformed rows with a counted warning instead of stopping");
   cmd->add_flag("--no-progress", opt->no_progress, "Never draw the progress bar");
+  cmd->add_flag("--verbose,-v", opt->verbose, "Also print the aids' info lines (e.g. each background calibration) on stderr");
   cmd->callback([opt]() {
     RunRequest req;
     req.config = load_run_config(opt->config);
     if (opt->skip_bad_rows) req.config.skip_bad_rows = true;
+    if (!opt->site.empty()) {
+      try {
+        req.config.site = geo::parse_site(opt->site);
+      } catch (const std::invalid_argument& e) {
+        throw CLI::ValidationError("--site", e.what());
+      }
+    }
     const std::string sensor = opt->sensor.empty() ? req.config.sensor_profile : opt->sensor;
     req.profile = load_sensor_profile(sensor, opt->config);
     req.input = opt->input;
     req.output = opt->output;
+    req.aid_log = opt->aid_log;
     req.context_timeline = opt->context;
+    req.verbose = opt->verbose;
     ProgressBar bar("pdrnav run", !opt->no_progress);
     req.progress = [&bar](double f) { bar.update(f); };
     const RunSummary s = run_pipeline(req);

@@ -30,7 +30,8 @@ fs::path resolve(const fs::path& base, const std::string& p) {
 }  // namespace
 
 std::vector<std::unique_ptr<HeadingAid>> load_heading_aids(const ConfigNode& aiding, const std::string& config_file,
-                                                           PluginLogSink log, std::vector<std::string>& warnings) {
+                                                           PluginLogSink log, std::vector<std::string>& warnings,
+                                                           const std::optional<geo::SiteField>& site) {
   const fs::path base = fs::path(config_file.empty() ? aiding.file() : config_file).parent_path();
 
   std::vector<fs::path> dirs;
@@ -70,6 +71,7 @@ std::vector<std::unique_ptr<HeadingAid>> load_heading_aids(const ConfigNode& aid
       }
       auto host = std::make_unique<PluginHostServices>(name, params, log);
       PluginHostServices& host_ref = *host;
+      if (site) host_ref.set_site_field(*site);
       auto aid = std::make_unique<PluginHeadingAid>(std::move(lib), name, std::move(host));
       host_ref.reject_unknown_params();  // ConfigError: a typo is fatal even when optional
       aids.push_back(std::move(aid));

@@ -40,6 +40,9 @@ void HeadingFusion::activate_current(double fused_heading, double variance) {
 }
 
 const FusedHeading& HeadingFusion::on_footfall(const Footfall& f, std::span<const ImuSample> samples) {
+  // An absolute fused heading never had the PDR drift that the filter removes while the
+  // walker stands (Footfall::rest_heading_correction_rad): keep it out.
+  if (fused_.absolute) fused_.correction_rad = wrap_pi(fused_.correction_rad - f.rest_heading_correction_rad);
   // The heading before this footfall's outputs: the PDR heading with the held correction,
   // its variance grown by what the PDR heading accumulated since the correction was set.
   const double fused_before = wrap_2pi(f.heading_rad + fused_.correction_rad);
@@ -53,7 +56,7 @@ const FusedHeading& HeadingFusion::on_footfall(const Footfall& f, std::span<cons
   }
 
   for (std::size_t i = 0; i < aids_.size(); ++i)
-    outputs_[i] = aids_[i]->on_footfall(f, samples, fused_before, variance_before);
+    outputs_[i] = aids_[i]->on_footfall(f, samples, fused_before, variance_before, fused_.absolute);
 
   bool applied = false;
   for (const auto& name : contexts_.active_instances()) {
@@ -62,6 +65,7 @@ const FusedHeading& HeadingFusion::on_footfall(const Footfall& f, std::span<cons
       const HeadingOutput& o = outputs_[i];
       if (o.kind == HeadingOutput::Kind::absolute_heading) {
         fused_.correction_rad = wrap_pi(o.heading_rad - f.heading_rad);
+        fused_.absolute = true;
       } else if (o.kind == HeadingOutput::Kind::heading_correction) {
         fused_.correction_rad = wrap_pi(o.heading_rad);
       } else {

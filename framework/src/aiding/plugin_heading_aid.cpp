@@ -17,7 +17,7 @@ void copy3(double* out, const Eigen::Vector3d& v) {
   out[2] = v.z();
 }
 
-pdrnav_footfall to_abi(const Footfall& f, double fused_heading, double fused_variance) {
+pdrnav_footfall to_abi(const Footfall& f, double fused_heading, double fused_variance, bool fused_absolute) {
   pdrnav_footfall o{};
   o.struct_size = sizeof o;
   o.stance_samples = f.stance_samples;
@@ -48,6 +48,9 @@ pdrnav_footfall to_abi(const Footfall& f, double fused_heading, double fused_var
   copy3(o.accel_bias, f.accel_bias);
   o.fused_heading_rad = fused_heading;
   o.fused_heading_variance_rad2 = fused_variance;
+  o.fused_heading_absolute = fused_absolute ? 1 : 0;
+  o.rest_heading_correction_rad = f.rest_heading_correction_rad;
+  copy3(o.rest_position_correction, f.rest_position_correction);
   return o;
 }
 
@@ -108,10 +111,11 @@ void PluginHeadingAid::set_active(bool active) {
 }
 
 HeadingOutput PluginHeadingAid::on_footfall(const Footfall& footfall, std::span<const ImuSample> samples,
-                                            double fused_heading_rad, double fused_variance_rad2) {
+                                            double fused_heading_rad, double fused_variance_rad2,
+                                            bool fused_absolute) {
   footfall_index_ = footfall.index;
   footfall_t_ = footfall.t;
-  const pdrnav_footfall in = to_abi(footfall, fused_heading_rad, fused_variance_rad2);
+  const pdrnav_footfall in = to_abi(footfall, fused_heading_rad, fused_variance_rad2, fused_absolute);
 
   samples_.resize(samples.size());
   for (std::size_t i = 0; i < samples.size(); ++i) {

@@ -1,6 +1,9 @@
 #include "pdrnav/aiding/plugin_host_services.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <limits>
 
 #include "pdrnav/common/error.hpp"
@@ -23,6 +26,23 @@ PluginHostServices::PluginHostServices(std::string instance, std::optional<Confi
   table_.config_boolean = &boolean_cb;
   table_.data_time = &data_time_cb;
   table_.report_status = &status_cb;
+  table_.site_field = &site_field_cb;
+  table_.config_path = &path_cb;
+}
+
+void PluginHostServices::set_site_field(const geo::SiteField& f) {
+  pdrnav_site_field o{};
+  o.struct_size = sizeof o;
+  o.latitude_deg = f.site.latitude_deg;
+  o.longitude_deg = f.site.longitude_deg;
+  o.altitude_m = f.site.altitude_m;
+  o.decimal_year = f.decimal_year;
+  o.declination_rad = f.declination_rad;
+  o.inclination_rad = f.inclination_rad;
+  o.total_uT = f.total_uT;
+  o.horizontal_uT = f.horizontal_uT;
+  for (int i = 0; i < 3; ++i) o.field_enu_uT[i] = f.enu_uT[i];
+  site_ = o;
 }
 
 const ConfigNode* PluginHostServices::section_for(const std::string& dotted, std::string& last, bool& wrong_type) {
@@ -117,6 +137,16 @@ std::int32_t PluginHostServices::text_cb(void* ctx, const char* key, const char*
   });
 }
 
+std::int32_t PluginHostServices::path_cb(void* ctx, const char* key, const char** value) noexcept {
+  return config_value(ctx, key, [value](PluginHostServices& s, const ConfigNode& node, const std::string& k) {
+    std::filesystem::path p(node.text(k, ""));
+    if (!p.empty() && p.is_relative() && !node.file().empty())
+      p = std::filesystem::path(node.file()).parent_path() / p;
+    s.texts_.push_back(p.lexically_normal().string());
+    if (value) *value = s.texts_.back().c_str();
+  });
+}
+
 std::int32_t PluginHostServices::boolean_cb(void* ctx, const char* key, std::int32_t* value) noexcept {
   return config_value(ctx, key, [value](PluginHostServices&, const ConfigNode& node, const std::string& k) {
     const bool v = node.boolean(k, false);
@@ -133,6 +163,17 @@ void PluginHostServices::status_cb(void* ctx, std::uint32_t flags, const char* s
     s.status_flags_ = flags;
   } catch (...) {
   }
+}
+
+std::int32_t PluginHostServices::site_field_cb(void* ctx, pdrnav_site_field* out) noexcept {
+  const auto& s = self(ctx);
+  if (!s.site_ || !out) return PDRNAV_CONFIG_ABSENT;
+  // The plugin may know a shorter (older) struct: fill only what it declared, keep its size.
+  const std::uint32_t size = out->struct_size;
+  const std::size_t n = std::min<std::size_t>(size, sizeof(pdrnav_site_field));
+  std::memcpy(out, &*s.site_, n);
+  out->struct_size = size;
+  return PDRNAV_CONFIG_FOUND;
 }
 
 }  // namespace pdrnav

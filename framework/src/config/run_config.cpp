@@ -108,6 +108,22 @@ RunConfig run_config_from(const ConfigNode& root) {
     if (auto n = pdr->find_child("filter")) read_filter(*n, c.pdr.filter);
     pdr->reject_unknown_keys();
   }
+  if (auto site = root.find_child("site")) {
+    geo::Site s;
+    s.latitude_deg = site->number("lat_deg", 0.0, -90.0, 90.0);
+    s.longitude_deg = site->number("lon_deg", 0.0, -180.0, 360.0);
+    s.altitude_m = site->number("alt_m", 0.0, -1000.0, 100000.0);
+    s.date = site->text("date", "");
+    for (const char* key : {"lat_deg", "lon_deg", "date"})
+      if (!site->has(key)) site->fail(key, "is required in a site");
+    try {
+      geo::validate_site(s);
+    } catch (const std::exception& e) {
+      site->fail("date", std::string("expected YYYY-MM-DD: ") + e.what());
+    }
+    site->reject_unknown_keys();
+    c.site = s;
+  }
   c.aiding = root.find_child("aiding");
   if (auto contexts = root.find_child("contexts")) read_contexts(*contexts, c.aiding, c.contexts);
   // Without a contexts.active map every instance is active everywhere, in the order written,

@@ -114,9 +114,15 @@ bool PdrCore::velocity_consistent_with_rest() const {
   return v.dot(s.llt().solve(v)) <= gate;
 }
 
-void PdrCore::apply(const ErrorStateFilter::Vector15& dx) {
+void PdrCore::apply(const ErrorStateFilter::Vector15& dx, bool standing) {
   using F = ErrorStateFilter;
+  const Eigen::Vector3d p0 = ins_.state().p;
+  const double yaw0 = standing ? yaw_enu_of(ins_.state().q_nb) : 0.0;
   ins_.correct(dx.segment<3>(F::kPos), dx.segment<3>(F::kVel), dx.segment<3>(F::kAtt));
+  if (standing) {
+    rest_position_correction_ += ins_.state().p - p0;
+    rest_heading_correction_ -= wrap_pi(yaw_enu_of(ins_.state().q_nb) - yaw0);  // clockwise
+  }
   accel_bias_ += dx.segment<3>(F::kAccelBias);
   gyro_bias_ += dx.segment<3>(F::kGyroBias);
 }
@@ -163,10 +169,13 @@ bool PdrCore::process(const Pending& p, bool still) {
     const double sv = f.zupt_noise_mps + f.zupt_lever_arm_m * w;
     const bool rest = stats_.footfalls == 0 || (in_stance_ && p.s.t - stance_t0_ >= f.zaru_min_stance_s);
     const bool zaru = f.zaru && rest;
+    // While a walker stands (after the first footfall), every correction fixes drift that
+    // happened before: the foot does not move. Counted apart, see Footfall::rest_*.
+    const bool standing = rest && stats_.footfalls > 0;
     if (zaru && w < f.zaru_max_rate_rad_s) {
-      apply(filter_.zero_velocity_and_rate_update(ins_.state().v, gyro, sv));
+      apply(filter_.zero_velocity_and_rate_update(ins_.state().v, gyro, sv), standing);
     } else {
-      apply(filter_.zero_velocity_update(ins_.state().v, sv));
+      apply(filter_.zero_velocity_update(ins_.state().v, sv), standing);
     }
     accumulate_stance(p, gyro, accel);
   } else if (in_stance_) {
@@ -227,6 +236,10 @@ bool PdrCore::close_stance() {
   ff.heading_variance = p(ErrorStateFilter::kAtt + 2, ErrorStateFilter::kAtt + 2);
   ff.gyro_bias = gyro_bias_;
   ff.accel_bias = accel_bias_;
+  ff.rest_position_correction = rest_position_correction_;
+  ff.rest_heading_correction_rad = rest_heading_correction_;
+  rest_position_correction_.setZero();
+  rest_heading_correction_ = 0.0;
 
   stats_.distance_m += ff.step.head<2>().norm();
   ++stats_.footfalls;

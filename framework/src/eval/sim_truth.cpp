@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
+#include <string_view>
 #include <system_error>
 #include <utility>
 
@@ -28,6 +29,39 @@ double wrap360(double deg) {
   deg = std::fmod(deg, 360.0);
   if (deg < 0.0) deg += 360.0;
   return deg >= 360.0 ? 0.0 : deg;  // -1e-17 + 360 rounds to 360
+}
+
+// CsvTable::column() throws when a column is absent; the anomaly columns may be (files
+// written before them).
+std::optional<std::size_t> optional_column(const detail::CsvTable& csv, std::string_view name) {
+  try {
+    return csv.column(name);
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+}
+
+struct AnomalyColumns {
+  std::size_t uT, heading_deg;
+};
+
+// Both or neither: one alone is a damaged or hand-edited file.
+std::optional<AnomalyColumns> anomaly_columns(const detail::CsvTable& csv) {
+  const auto cu = optional_column(csv, "anomaly_uT");
+  const auto ch = optional_column(csv, "anomaly_heading_deg");
+  if (cu && ch) return AnomalyColumns{*cu, *ch};
+  if (cu) csv.fail("missing column 'anomaly_heading_deg' (anomaly_uT needs it)");
+  if (ch) csv.fail("missing column 'anomaly_uT' (anomaly_heading_deg needs it)");
+  return std::nullopt;
+}
+
+void read_anomaly(const detail::CsvTable& csv, const AnomalyColumns& c, SimFootfall& f) {
+  f.anomaly_uT = csv.number(c.uT);
+  if (f.anomaly_uT < 0.0) csv.fail("column 'anomaly_uT': negative");
+  f.anomaly_heading_deg = csv.number(c.heading_deg);
+  if (f.anomaly_heading_deg < 0.0 || f.anomaly_heading_deg > 180.0) {
+    csv.fail("column 'anomaly_heading_deg': outside [0, 180]");
+  }
 }
 
 }  // namespace
@@ -128,6 +162,7 @@ std::vector<SimFootfall> read_sim_footfalls_csv(const std::string& path) {
   const auto cz = csv.column("z");
   const auto ch = csv.column("heading_deg");
   const auto cc = csv.column("context");
+  const auto ca = anomaly_columns(csv);
   std::vector<SimFootfall> out;
   while (csv.next_row()) {
     SimFootfall f;
@@ -139,6 +174,7 @@ std::vector<SimFootfall> read_sim_footfalls_csv(const std::string& path) {
     f.heading_deg = csv.number(ch);
     if (csv.text(cc).empty()) csv.fail("column 'context': empty cell");
     f.context = csv.text(cc);
+    if (ca) read_anomaly(csv, *ca, f);
     if (!out.empty() && f.index <= out.back().index) {
       csv.fail("column 'index': index does not increase");
     }

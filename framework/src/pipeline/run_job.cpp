@@ -9,6 +9,8 @@
 
 #include "pdrnav/aiding/heading_aid_loader.hpp"
 #include "pdrnav/aiding/heading_fusion.hpp"
+#include "pdrnav/common/error.hpp"
+#include "pdrnav/io/aid_log_writer.hpp"
 #include "pdrnav/io/track_csv_writer.hpp"
 #include "pdrnav/track/track_builder.hpp"
 
@@ -19,23 +21,35 @@ namespace {
 // passes only its first samples, which are counted.
 constexpr std::size_t kMaxStrideSamples = 65536;
 
+// IGRF-14 at the configured site, for the aids (declination, reference field).
+std::optional<geo::SiteField> reference_field(const RunConfig& c) {
+  if (!c.site) return std::nullopt;
+  try {
+    return geo::site_field(*c.site, geo::IgrfModel::load(geo::locate_igrf_coefficients()));
+  } catch (const std::out_of_range& e) {
+    throw ConfigError((c.source.empty() ? std::string("site") : c.source + ": site") + ": " + e.what());
+  }
+}
+
 std::unique_ptr<HeadingFusion> make_heading_fusion(const RunRequest& request, RunSummary& summary) {
   const RunConfig& c = request.config;
   if (!c.aiding && c.contexts.active.empty() && request.context_timeline.empty()) return nullptr;
-  auto warn = [&request](const std::string& line) {
+  // Kept by the plugin hosts for the whole run: captures only what outlives this function.
+  auto warn = [&request](const std::string& line, const char* level = "warning") {
     if (request.warn) {
       request.warn(line);
     } else {
-      std::fprintf(stderr, "pdrnav: warning: %s\n", line.c_str());
+      std::fprintf(stderr, "pdrnav: %s: %s\n", level, line.c_str());
     }
   };
   std::vector<std::unique_ptr<HeadingAid>> aids;
   if (c.aiding) {
     std::vector<std::string> warnings;
-    PluginLogSink sink = [&warn](PluginLogLevel level, const std::string& instance, const std::string& message) {
-      if (level >= PluginLogLevel::warning) warn(instance + ": " + message);
+    const PluginLogLevel least = request.verbose ? PluginLogLevel::info : PluginLogLevel::warning;
+    PluginLogSink sink = [warn, least](PluginLogLevel level, const std::string& instance, const std::string& message) {
+      if (level >= least) warn(instance + ": " + message, to_string(level));
     };
-    aids = load_heading_aids(*c.aiding, c.source, sink, warnings);
+    aids = load_heading_aids(*c.aiding, c.source, sink, warnings, reference_field(c));
     c.aiding->reject_unknown_keys();
     for (const auto& w : warnings) warn(w);
   }
@@ -66,6 +80,8 @@ RunSummary run_pipeline(const RunRequest& request) {
   TrackBuilder track;
   std::unique_ptr<TrackCsvWriter> writer;
   if (!request.output.empty()) writer = std::make_unique<TrackCsvWriter>(request.output);
+  std::unique_ptr<AidLogWriter> aid_log;
+  if (fusion && !request.aid_log.empty()) aid_log = std::make_unique<AidLogWriter>(request.aid_log);
 
   std::vector<ImuSample> stride;  // raw samples since the previous footfall, for the aids
   if (fusion) stride.reserve(4096);
@@ -78,8 +94,16 @@ RunSummary run_pipeline(const RunRequest& request) {
       const FusedHeading& h = fusion->on_footfall(f, std::span<const ImuSample>(stride.data(), cut - stride.begin()));
       summary.context_switches += h.switched;
       summary.aided_footfalls += h.source != "pdr";
-      p = &track.add(f, h.correction_rad, h.variance_rad2, h.source, h.context);
+      p = &track.add(f, h.correction_rad, h.variance_rad2, h.source, h.context, h.absolute);
       stride.erase(stride.begin(), cut);
+      if (aid_log) {
+        const auto& active = fusion->contexts().active_instances();
+        for (std::size_t i = 0; i < fusion->aids().size(); ++i) {
+          const std::string& name = fusion->aids()[i]->instance_name();
+          const bool on = std::find(active.begin(), active.end(), name) != active.end();
+          aid_log->write(f.t, f.index, name, on, fusion->last_outputs()[i]);
+        }
+      }
     } else {
       p = &track.add(f);
     }
@@ -109,6 +133,7 @@ RunSummary run_pipeline(const RunRequest& request) {
   }
   if (core.finish()) emit(core.footfall());
   if (writer) writer->close();
+  if (aid_log) aid_log->close();
   if (request.progress) request.progress(1.0);
 
   summary.samples = n;

@@ -6,15 +6,33 @@
 
 namespace pdrnav::sim {
 
+namespace {
+
+// Salts keep the streams apart: a sensor_seed equal to the run seed must not replay the
+// sensor's draws as its noise.
+constexpr std::uint64_t kRunSalt = 0x5DEECE66D1234567ull;
+constexpr std::uint64_t kSensorSalt = 0x9E3779B97F4A7C15ull;
+
+}  // namespace
+
 MagnetometerModel::MagnetometerModel(const MagnetometerParameters& params, std::uint64_t seed)
-    : p_(params), rng_(seed ^ 0x5DEECE66D1234567ull) {
+    : p_(params), rng_(seed ^ kRunSalt) {
   if (!p_.enabled) return;
-  for (int i = 0; i < 3; ++i) hard_[i] = rng_.gaussian(p_.hard_iron_sigma_uT);
+  if (p_.sensor_seed) {
+    RandomSource sensor(*p_.sensor_seed ^ kSensorSalt);
+    draw_sensor(sensor);
+  } else {
+    draw_sensor(rng_);  // the noise stream continues after these draws, as it always has
+  }
+}
+
+void MagnetometerModel::draw_sensor(RandomSource& rng) {
+  for (int i = 0; i < 3; ++i) hard_[i] = rng.gaussian(p_.hard_iron_sigma_uT);
   if (p_.hard_iron_given) hard_ = p_.hard_iron_uT;
   for (int i = 0; i < 3; ++i)
-    for (int j = i; j < 3; ++j) soft_(i, j) = soft_(j, i) = (i == j ? 1.0 : 0.0) + rng_.gaussian(p_.soft_iron_sigma);
-  const Eigen::Vector3d theta(rng_.gaussian(p_.misalignment_sigma_rad), rng_.gaussian(p_.misalignment_sigma_rad),
-                              rng_.gaussian(p_.misalignment_sigma_rad));
+    for (int j = i; j < 3; ++j) soft_(i, j) = soft_(j, i) = (i == j ? 1.0 : 0.0) + rng.gaussian(p_.soft_iron_sigma);
+  const Eigen::Vector3d theta(rng.gaussian(p_.misalignment_sigma_rad), rng.gaussian(p_.misalignment_sigma_rad),
+                              rng.gaussian(p_.misalignment_sigma_rad));
   mis_ = quaternion_from_rotation_vector(theta).toRotationMatrix();
   gain_ = mis_ * soft_;
 }

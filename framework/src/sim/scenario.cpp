@@ -126,6 +126,7 @@ void parse_magnetometer(const ConfigNode& n, MagnetometerParameters& m) {
   m.misalignment_sigma_rad = n.number("misalignment_deg", m.misalignment_sigma_rad / kDeg, 0.0, 10.0) * kDeg;
   m.range_uT = n.number("range_uT", m.range_uT, 0.0);
   m.lsb_uT = n.number("lsb_uT", m.lsb_uT, 0.0);
+  if (n.has("sensor_seed")) m.sensor_seed = static_cast<std::uint64_t>(n.integer("sensor_seed", 0, 0));
   n.reject_unknown_keys();
 }
 

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -36,6 +37,22 @@ class File {
   std::string path_;
   std::FILE* f_;
 };
+
+// What the anomalies do to the field at p: |B - B_earth| (uT) and the turn of the horizontal
+// field (deg, [0, 180]); the truth for judging a disturbance detector at each footfall.
+struct AnomalyTruth {
+  double uT = 0.0;
+  double heading_deg = 0.0;
+};
+
+AnomalyTruth anomaly_at(const MagneticEnvironment& env, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d b = env.field_uT(p);
+  const Eigen::Vector3d& e = env.earth_uT();
+  const double cross = e.x() * b.y() - e.y() * b.x();
+  const double dot = e.x() * b.x() + e.y() * b.y();
+  // abs: a -0 cross product would print "-0.0000" where there is no anomaly.
+  return {(b - e).norm(), std::abs(std::atan2(cross, dot)) * 180.0 / std::numbers::pi};
+}
 
 double compass_deg(double yaw) {
   double h = std::fmod(90.0 - yaw * 180.0 / std::numbers::pi, 360.0);
@@ -99,7 +116,10 @@ std::string SimulationWriter::meta_json(const WalkSimulator& sim, const Simulati
   mat(w, "misalignment", m.misalignment());
   w.field("noise_uT", m.enabled() ? m.parameters().noise_uT : 0.0);
   w.field("range_uT", m.parameters().range_uT).field("lsb_uT", m.parameters().lsb_uT);
-  w.field("saturated_samples", m.saturated()).end_object();
+  w.field("saturated_samples", m.saturated());
+  // Only when set, so the meta.json of scenarios without it keeps its bytes.
+  if (m.parameters().sensor_seed) w.field("sensor_seed", *m.parameters().sensor_seed);
+  w.end_object();
   w.key("anomalies");
   sim.environment().describe(w);
   // Context intervals and calibration circles, from the footsteps.
@@ -145,11 +165,12 @@ SimulationSummary SimulationWriter::run(WalkSimulator& sim, const std::string& d
   const auto& steps = sim.footsteps();
   {
     File ff(d + "footfalls.csv");
-    std::fputs("index,t,x,y,z,heading_deg,context\n", ff.get());
+    std::fputs("index,t,x,y,z,heading_deg,context,anomaly_uT,anomaly_heading_deg\n", ff.get());
     for (std::size_t i = 0; i < steps.size(); ++i) {
       const Footstep& s = steps[i];
-      std::fprintf(ff.get(), "%zu,%.6f,%.6f,%.6f,%.6f,%.4f,%s\n", i, s.t_lift, s.p.x(), s.p.y(), s.p.z(),
-                   compass_deg(s.yaw_lift), context_name(s.context));
+      const AnomalyTruth a = anomaly_at(sim.environment(), s.p);
+      std::fprintf(ff.get(), "%zu,%.6f,%.6f,%.6f,%.6f,%.4f,%s,%.4f,%.4f\n", i, s.t_lift, s.p.x(), s.p.y(), s.p.z(),
+                   compass_deg(s.yaw_lift), context_name(s.context), a.uT, a.heading_deg);
       if (i > 0) {
         sum.distance_m += (s.p - steps[i - 1].p).head<2>().norm();
         sum.climb_m += std::max(0.0, s.p.z() - steps[i - 1].p.z());

@@ -7,9 +7,10 @@
 namespace pdrnav {
 
 const TrackPoint& TrackBuilder::add(const Footfall& f, double heading_correction_rad, double heading_variance,
-                                    const std::string& source, const std::string& context) {
+                                    const std::string& source, const std::string& context,
+                                    bool absolute_heading) {
   const Eigen::Vector3d previous = started_ ? point_.position : Eigen::Vector3d::Zero();
-  Eigen::Vector3d step = f.step;
+  Eigen::Vector3d step = absolute_heading ? Eigen::Vector3d(f.step - f.rest_position_correction) : f.step;
   Eigen::Vector3d velocity = f.velocity;
   if (heading_correction_rad != 0.0) {
     // A clockwise heading correction is a negative rotation about the ENU up axis.

@@ -1,5 +1,7 @@
 #include "pdrnav/magnetometer/disturbance_detector.hpp"
 
+#include "pdrnav/magnetometer/magnetometer_calibration.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -27,16 +29,10 @@ double median(std::vector<double> v) {
 }  // namespace
 
 FieldGeometry field_geometry(const Eigen::Vector3d& m, double roll_rad, double pitch_rad) {
-  // Undo roll then pitch (R = Rz Ry Rx): the levelled frame keeps the body's yaw.
-  const double cr = std::cos(roll_rad), sr = std::sin(roll_rad);
-  const double cp = std::cos(pitch_rad), sp = std::sin(pitch_rad);
-  const double y1 = cr * m.y() - sr * m.z();
-  const double z1 = sr * m.y() + cr * m.z();
-  const double x2 = cp * m.x() + sp * z1;
-  const double z2 = -sp * m.x() + cp * z1;
+  const Eigen::Vector3d l = level(m, {roll_rad, pitch_rad});
   FieldGeometry g;
   g.magnitude_uT = m.norm();
-  g.dip_rad = std::atan2(-z2, std::hypot(x2, y1));  // z is up: a downward field has z2 < 0
+  g.dip_rad = std::atan2(-l.z(), l.head<2>().norm());  // z is up: a downward field has l.z < 0
   return g;
 }
 

@@ -95,14 +95,14 @@ double level_heading_rad(const Eigen::Vector2d& m) {
   return wrap_2pi(std::atan2(m.y(), m.x()));
 }
 
-double heading_rad(const Eigen::Vector3d& m, const Tilt& t) {
-  // m_body = R^T B with R = Rz Ry Rx, so Rz^T B = Ry(pitch) Rx(roll) m_body.
+Eigen::Vector3d level(const Eigen::Vector3d& m, const Tilt& t) {
   const double cr = std::cos(t.roll_rad), sr = std::sin(t.roll_rad);
   const double cp = std::cos(t.pitch_rad), sp = std::sin(t.pitch_rad);
-  const double y = cr * m.y() - sr * m.z();
+  const double y = cr * m.y() - sr * m.z();  // undo roll
   const double z = sr * m.y() + cr * m.z();
-  const double x = cp * m.x() + sp * z;
-  return level_heading_rad({x, y});
+  return {cp * m.x() + sp * z, y, -sp * m.x() + cp * z};  // then pitch
 }
+
+double heading_rad(const Eigen::Vector3d& m, const Tilt& t) { return level_heading_rad(level(m, t).head<2>()); }
 
 }  // namespace pdrnav::magnetometer

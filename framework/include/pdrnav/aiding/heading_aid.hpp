@@ -37,9 +37,11 @@ class HeadingAid {
   virtual void set_active(bool active) = 0;
   // Called at every footfall for every instance (inactive ones run in shadow mode).
   // `samples` are the raw samples since the previous footfall. `fused_heading_rad` is the
-  // host's current fused heading before this footfall's output is applied.
+  // host's current fused heading before this footfall's output is applied; fused_absolute
+  // says whether an absolute heading has ever set it (else it is relative to the
+  // conventional initial heading, whatever its variance).
   virtual HeadingOutput on_footfall(const Footfall& footfall, std::span<const ImuSample> samples,
-                                    double fused_heading_rad, double fused_variance_rad2) = 0;
+                                    double fused_heading_rad, double fused_variance_rad2, bool fused_absolute) = 0;
 };
 
 }  // namespace pdrnav

@@ -28,12 +28,15 @@
 #include "pdrnav/aiding/heading_aid.hpp"
 #include "pdrnav/aiding/plugin_log_sink.hpp"
 #include "pdrnav/config/config_node.hpp"
+#include "pdrnav/geo/site_field.hpp"
 
 namespace pdrnav {
 
 // config_file: the file the section came from ("" = aiding_section.file()), for relative paths.
+// site: the deployment's reference field, offered to every instance (site_field service).
 std::vector<std::unique_ptr<HeadingAid>> load_heading_aids(const ConfigNode& aiding_section,
                                                            const std::string& config_file, PluginLogSink log,
-                                                           std::vector<std::string>& warnings);
+                                                           std::vector<std::string>& warnings,
+                                                           const std::optional<geo::SiteField>& site = std::nullopt);
 
 }  // namespace pdrnav

@@ -24,6 +24,7 @@ struct FusedHeading {
   std::string source = "pdr";    // instance that set the correction ("pdr": none yet)
   std::string context;
   bool switched = false;         // the context changed at this footfall
+  bool absolute = false;         // an absolute heading has set it (else relative to the start)
 };
 
 class HeadingFusion {

@@ -14,6 +14,7 @@
 
 #include "pdrnav/aiding/plugin_log_sink.hpp"
 #include "pdrnav/config/config_node.hpp"
+#include "pdrnav/geo/site_field.hpp"
 #include "pdrnav/sdk/plugin_abi.h"
 
 namespace pdrnav {
@@ -29,6 +30,8 @@ class PluginHostServices {
   const std::string& instance() const { return instance_; }
 
   void set_data_time(double t) { data_time_ = t; }
+  // The site's reference field for the site_field service (ABI 1.1); set before create().
+  void set_site_field(const geo::SiteField& field);
 
   // The last message the plugin logged at error level (the host quotes it when a call fails).
   const std::string& last_error() const { return last_error_; }
@@ -58,6 +61,8 @@ class PluginHostServices {
   static std::int32_t boolean_cb(void* ctx, const char* key, std::int32_t* value) noexcept;
   static double data_time_cb(void* ctx) noexcept;
   static void status_cb(void* ctx, std::uint32_t flags, const char* status) noexcept;
+  static std::int32_t site_field_cb(void* ctx, pdrnav_site_field* out) noexcept;
+  static std::int32_t path_cb(void* ctx, const char* key, const char** value) noexcept;
 
   std::string instance_;
   std::optional<ConfigNode> params_;
@@ -69,6 +74,7 @@ class PluginHostServices {
   std::string config_problem_;
   std::string status_;
   std::uint32_t status_flags_ = 0;
+  std::optional<pdrnav_site_field> site_;
   std::deque<std::string> texts_;  // config_text results: stable addresses until destruction
 };
 

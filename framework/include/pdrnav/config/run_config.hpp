@@ -9,6 +9,7 @@
 
 #include "pdrnav/config/config_node.hpp"
 #include "pdrnav/core/pdr_parameters.hpp"
+#include "pdrnav/geo/site_field.hpp"
 
 namespace pdrnav {
 
@@ -17,6 +18,9 @@ struct RunConfig {
   std::string sensor_profile;  // input.sensor: a profile name or path ("" = canonical CSV)
   bool skip_bad_rows = false;  // input.skip_bad_rows
   PdrParameters pdr;
+  // site: where and when (IGRF-14 declination and reference field for the aids); none: the
+  // aids fall back on what they can learn (e.g. a start-up field average, no declination).
+  std::optional<geo::Site> site;
   // aiding: heading-aiding instances (validated by the plugin loader, which owns that schema).
   std::optional<ConfigNode> aiding;
   // contexts: which instances are active in which environment context.

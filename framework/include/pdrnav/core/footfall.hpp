@@ -37,6 +37,15 @@ struct Footfall {
   double heading_variance = 0.0;                                  // rad^2
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();            // estimated, rad/s
   Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();           // estimated, m/s^2
+
+  // What the filter corrected while the walker stood still (a stop longer than
+  // zaru_min_stance_s): part of step and heading_increment_rad above, but not motion. The
+  // zero angular rate update then sees the gyro bias, and the correlations carry that back
+  // as the heading and position drift the PDR track had gathered since the start (a
+  // 60-s stop after 30 min turned the PDR heading by 19 deg in the trail scenario). A track
+  // whose heading an absolute aid holds never had that drift: it takes these out.
+  Eigen::Vector3d rest_position_correction = Eigen::Vector3d::Zero();  // m, ENU
+  double rest_heading_correction_rad = 0.0;                           // clockwise
 };
 
 }  // namespace pdrnav

@@ -63,7 +63,8 @@ class PdrCore {
   bool process(const Pending& p, bool still);
   void inflate_for_clipping(const Pending& p);
   bool velocity_consistent_with_rest() const;
-  void apply(const ErrorStateFilter::Vector15& dx);
+  // standing: the correction was made while the walker stood (counted as a rest correction).
+  void apply(const ErrorStateFilter::Vector15& dx, bool standing = false);
   void accumulate_stance(const Pending& p, const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel);
   bool close_stance();
 
@@ -71,6 +72,8 @@ class PdrCore {
   TimestampGuard clock_;
   InitialAlignment alignment_;
   bool aligned_ = false;
+  Eigen::Vector3d rest_position_correction_ = Eigen::Vector3d::Zero();  // since the last footfall
+  double rest_heading_correction_ = 0.0;
   std::optional<ZeroVelocityDetector> detector_;
   Strapdown ins_;
   ErrorStateFilter filter_;

@@ -1,13 +1,16 @@
 #pragma once
 // Ground truth written by `pdrnav simulate --output DIR`:
 //   DIR/truth.csv      t,x,y,z,heading_deg,stance,context   at every IMU sample
-//   DIR/footfalls.csv  index,t,x,y,z,heading_deg,context    one row per stance, t = its end
+//   DIR/footfalls.csv  index,t,x,y,z,heading_deg,context[,anomaly_uT,anomaly_heading_deg]
+//                      one row per stance, t = its end (files before the two anomaly
+//                      columns are still read)
 //   DIR/meta.json      metadata (only the seed is read, and only for display)
 // Positions are ENU metres of the sensor from its start position, headings compass degrees
 // (clockwise from north) of body x, the same frame and time base as a `pdrnav run` track.
 // Columns are found by name; extra columns are ignored.
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -87,9 +90,15 @@ struct SimFootfall {
   double z = 0.0;
   double heading_deg = 0.0;
   std::string context;
+  // The anomalies' effect on the field there: |B - B_earth| in uT and the turn of the
+  // horizontal field in degrees [0, 180]. NaN if the file has no such columns.
+  double anomaly_uT = std::numeric_limits<double>::quiet_NaN();
+  double anomaly_heading_deg = std::numeric_limits<double>::quiet_NaN();
 };
 
-// Strict like the others; index and t must increase. No rows gives an empty vector.
+// Strict like the others; index and t must increase. anomaly_uT and anomaly_heading_deg are
+// optional but come together; anomaly_uT >= 0, anomaly_heading_deg in [0, 180]. No rows gives
+// an empty vector.
 std::vector<SimFootfall> read_sim_footfalls_csv(const std::string& path);
 
 // The first "seed" key of meta.json if its value is a non-negative integer, found by a plain

@@ -4,8 +4,9 @@
 // x east, y north, z up (m from the start); headings in compass degrees clockwise from north.
 // Rows are flushed as they go out in blocks, and always on close or destruction, so an error
 // later in the input never loses what was already written.
-#include <cstdio>
 #include <string>
+
+#include "pdrnav/io/csv_output_file.hpp"
 
 #include "pdrnav/track/track_point.hpp"
 
@@ -13,22 +14,16 @@ namespace pdrnav {
 
 class TrackCsvWriter {
  public:
-  explicit TrackCsvWriter(const std::string& path);  // "-" writes to stdout
-  ~TrackCsvWriter();
-  TrackCsvWriter(const TrackCsvWriter&) = delete;
-  TrackCsvWriter& operator=(const TrackCsvWriter&) = delete;
+  explicit TrackCsvWriter(const std::string& path) : file_(path, header(), "track") {}  // "-": stdout
 
   void write(const TrackPoint& p);
-  void flush();
-  void close();
-  std::size_t rows() const { return rows_; }
+  void flush() { file_.flush(); }
+  void close() { file_.close(); }
+  std::size_t rows() const { return file_.rows(); }
   static const char* header();
 
  private:
-  std::string path_;
-  std::FILE* file_ = nullptr;
-  bool owned_ = false;
-  std::size_t rows_ = 0;
+  CsvOutputFile file_;
 };
 
 }  // namespace pdrnav

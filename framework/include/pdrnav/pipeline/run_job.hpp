@@ -15,6 +15,7 @@ namespace pdrnav {
 struct RunRequest {
   std::string input;        // IMU log (.csv or .csv.gz)
   std::string output;       // track CSV ("-" for stdout, "" for none)
+  std::string aid_log;      // aid log CSV (io/aid_log_writer.hpp), "" for none
   SensorProfile profile = SensorProfile::canonical();
   RunConfig config;
   // Called now and then with the fraction of the input read (0..1).
@@ -23,6 +24,8 @@ struct RunRequest {
   std::string context_timeline;
   // Where plugin log lines and load warnings go (empty: stderr).
   std::function<void(const std::string&)> warn;
+  // Pass the plugins' info lines too (e.g. each background calibration), not only warnings.
+  bool verbose = false;
 };
 
 struct RunSummary {

@@ -3,6 +3,8 @@
 // in the IMU body frame, S = I + E the soft-iron matrix (E symmetric), A a small rotation
 // (the magnetometer's misalignment to the IMU axes) and h the hard iron; then saturated and
 // quantised. A calibration recovers h and the product A S.
+// h, S and A come from the run seed, or from params.sensor_seed alone when it is set (one
+// physical sensor across runs); the noise always comes from the run seed.
 #include <cstdint>
 
 #include <Eigen/Core>
@@ -24,6 +26,8 @@ class MagnetometerModel {
   std::uint64_t saturated() const { return saturated_; }
 
  private:
+  void draw_sensor(RandomSource& rng);  // h, S, A
+
   MagnetometerParameters p_;
   RandomSource rng_;
   Eigen::Vector3d hard_ = Eigen::Vector3d::Zero();

@@ -6,6 +6,7 @@
 // expanded into primitives (line, arc, stairs, stop) at load time, so the path is fixed by
 // the file alone: the run seed changes the sensor noise and errors, never the path.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,10 @@ struct MagnetometerParameters {
   double misalignment_sigma_rad = 0.0087;  // 0.5 deg about each axis, relative to the IMU
   double range_uT = 800.0;
   double lsb_uT = 0.0;
+  // Draw hard iron, soft iron and misalignment from this seed alone (the same physical
+  // sensor for every run seed, as one boot is reused walk after walk); unset: from the run
+  // seed, like the noise.
+  std::optional<std::uint64_t> sensor_seed;
 };
 
 struct AnomalySpec {

@@ -3,7 +3,9 @@
 //   DIR/imu.csv        canonical IMU CSV with mag (the measured sensor);
 //   DIR/truth.csv      t,x,y,z,heading_deg,stance,context at every sample (sensor position
 //                      ENU from its start, compass heading of body x, stance 0/1);
-//   DIR/footfalls.csv  index,t,x,y,z,heading_deg,context: one row per stance, t = its end;
+//   DIR/footfalls.csv  index,t,x,y,z,heading_deg,context,anomaly_uT,anomaly_heading_deg: one
+//                      row per stance, t = its end; the anomaly's |B - B_earth| and turn of
+//                      the horizontal field there (the truth for a disturbance detector);
 //   DIR/meta.json      seed, rate, site, IGRF field, the true sensor errors and magnetometer
 //                      calibration, the anomalies, context intervals, calibration circles.
 // Formats: docs/simulator.md.

@@ -12,9 +12,12 @@ namespace pdrnav {
 class TrackBuilder {
  public:
   // The point for this footfall with the current heading correction (rad, clockwise), the
-  // variance of the fused heading (< 0: the PDR core's own) and who set it.
+  // variance of the fused heading (< 0: the PDR core's own) and who set it. absolute_heading:
+  // an aid holds the heading, so the PDR's own drift corrections made while the walker stood
+  // (Footfall::rest_position_correction) are not this track's and are taken out of the step.
   const TrackPoint& add(const Footfall& f, double heading_correction_rad = 0.0, double heading_variance = -1.0,
-                        const std::string& source = "pdr", const std::string& context = "");
+                        const std::string& source = "pdr", const std::string& context = "",
+                        bool absolute_heading = false);
   const TrackPoint& last() const { return point_; }
   double distance_m() const { return distance_m_; }
 

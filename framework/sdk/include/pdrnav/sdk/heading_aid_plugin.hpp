@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <cstring>
 #include <exception>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -76,6 +77,13 @@ class Host {
     return check(s_->config_text(s_->host_context, key, &v), key, "a text value") && v ? std::string(v)
                                                                                          : default_value;
   }
+  // A path param resolved against its config file's directory (ABI 1.1; a 1.0 host gives the
+  // text as written).
+  std::string path(const char* key, const std::string& default_value) const {
+    if (!pdrnav_has_field(s_, pdrnav_host_services, config_path) || !s_->config_path) return text(key, default_value);
+    const char* v = nullptr;
+    return check(s_->config_path(s_->host_context, key, &v), key, "a path") && v ? std::string(v) : default_value;
+  }
   bool boolean(const char* key, bool default_value) const {
     std::int32_t v = default_value ? 1 : 0;
     check(s_->config_boolean(s_->host_context, key, &v), key, "true or false");
@@ -87,6 +95,15 @@ class Host {
   void report_status(std::uint32_t flags, const std::string& status) const {
     s_->report_status(s_->host_context, flags, status.c_str());
   }
+  // The site's reference field (ABI 1.1); nullopt when no site is configured or the host is
+  // older than 1.1.
+  std::optional<pdrnav_site_field> site_field() const {
+    if (!pdrnav_has_field(s_, pdrnav_host_services, site_field) || !s_->site_field) return std::nullopt;
+    pdrnav_site_field f{};
+    f.struct_size = sizeof f;
+    if (s_->site_field(s_->host_context, &f) != PDRNAV_CONFIG_FOUND) return std::nullopt;
+    return f;
+  }
 
  private:
   // True when found; throws on a wrong type.
@@ -96,6 +113,20 @@ class Host {
   }
   const pdrnav_host_services* s_;
 };
+
+// Whether the host's fused heading is absolute (ABI 1.1). A 1.0 host does not say: its seed
+// is taken at its word, as before.
+inline bool fused_heading_absolute(const pdrnav_footfall& f) {
+  return !pdrnav_has_field(&f, pdrnav_footfall, fused_heading_absolute) || f.fused_heading_absolute != 0;
+}
+
+// The heading increment of the walker's motion: the PDR increment without what the filter
+// corrected while the walker stood (ABI 1.1; a 1.0 host's increment is taken whole).
+inline double motion_heading_increment(const pdrnav_footfall& f) {
+  return pdrnav_has_field(&f, pdrnav_footfall, rest_heading_correction_rad)
+             ? f.heading_increment_rad - f.rest_heading_correction_rad
+             : f.heading_increment_rad;
+}
 
 // The raw samples of a footfall as a range of pdrnav_imu_sample, honouring the host's stride.
 class SampleRange {

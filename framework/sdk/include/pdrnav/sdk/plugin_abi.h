@@ -1,4 +1,4 @@
-/* pdrnav heading-aiding plugin ABI, version 1.0. Pure C (C99 and C++).
+/* pdrnav heading-aiding plugin ABI, version 1.1. Pure C (C99 and C++).
  *
  * A plugin is a shared library exporting exactly one symbol, pdrnav_plugin_entry(), which
  * returns a static descriptor. The host checks the descriptor's ABI version and size, then
@@ -36,7 +36,7 @@
 #include <stdint.h>
 
 #define PDRNAV_ABI_MAJOR 1
-#define PDRNAV_ABI_MINOR 0
+#define PDRNAV_ABI_MINOR 1 /* 1.1: site_field and config_path services, pdrnav_footfall.fused_heading_absolute */
 
 /* The one exported symbol. */
 #define PDRNAV_PLUGIN_ENTRY_NAME "pdrnav_plugin_entry"
@@ -91,6 +91,23 @@ extern "C" {
 #define PDRNAV_MAX_VALUES 16      /* named numbers per output */
 #define PDRNAV_VALUE_NAME_SIZE 32 /* bytes, including the terminating NUL */
 
+/* The deployment site's reference geomagnetic field (ABI 1.1), from the host's IGRF-14 model
+ * at the configured site and date (config `site:`, or `pdrnav run --site`). SI like the
+ * rest: uT and radians. World frame ENU, so the field vector is (east, north, up). */
+typedef struct pdrnav_site_field {
+  uint32_t struct_size;      /* set by the caller to the size it knows; the host fills no more */
+  uint32_t reserved0;
+  double latitude_deg;       /* WGS84 */
+  double longitude_deg;
+  double altitude_m;         /* above the ellipsoid */
+  double decimal_year;       /* e.g. 2025.75 */
+  double declination_rad;    /* D: magnetic north east of true north */
+  double inclination_rad;    /* I: dip, positive below the horizon */
+  double total_uT;           /* F */
+  double horizontal_uT;      /* H */
+  double field_enu_uT[3];    /* (east, north, up) */
+} pdrnav_site_field;
+
 /* Opaque plugin instance. */
 typedef struct pdrnav_instance pdrnav_instance;
 
@@ -121,6 +138,15 @@ typedef struct pdrnav_host_services {
   /* The instance's current state for people ("calibrating 40 %"), shown until replaced;
    * flags as in the output. */
   void (*report_status)(void* host_context, uint32_t flags, const char* status);
+
+  /* --- ABI 1.1 --- */
+  /* The site's reference field: PDRNAV_CONFIG_FOUND and *out filled when the deployment names
+   * a site, PDRNAV_CONFIG_ABSENT (and *out untouched) when it does not. Constant for a run. */
+  int32_t (*site_field)(void* host_context, pdrnav_site_field* out);
+  /* A text param holding a file path, made absolute against the directory of the config
+   * file that holds it (so a deployment's files travel with its config). Results as
+   * config_text. */
+  int32_t (*config_path)(void* host_context, const char* key, const char** value);
 } pdrnav_host_services;
 
 /* Everything the PDR core knows at a footfall (pdrnav::Footfall) plus the host's fused
@@ -152,6 +178,18 @@ typedef struct pdrnav_footfall {
   double accel_bias[3];      /* estimated, m/s^2 */
   double fused_heading_rad;  /* host's fused heading before this footfall's outputs */
   double fused_heading_variance_rad2;
+  /* --- ABI 1.1 --- */
+  /* 1 once an aid's absolute heading has set the fused heading; 0 while it is still relative
+   * to the conventional initial heading (pdr.alignment.initial_heading_deg), whatever its
+   * variance says. An absolute aid should then not trust a seed. */
+  int32_t fused_heading_absolute;
+  uint32_t reserved1;
+  /* What the PDR filter corrected while the walker stood still (a long stop, where the zero
+   * angular rate update observes the gyro bias): included in heading_increment_rad and
+   * step, but drift of the PDR's past, not motion. An aid that holds its own absolute
+   * heading subtracts it from the increment. */
+  double rest_heading_correction_rad; /* clockwise */
+  double rest_position_correction[3]; /* ENU, m */
 } pdrnav_footfall;
 
 /* One raw sample, after the sensor profile (SI, body FLU). Not extended in place: a minor

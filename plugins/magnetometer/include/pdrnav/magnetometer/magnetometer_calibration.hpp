@@ -79,6 +79,10 @@ struct Tilt {
 // the stance mean at a footfall.
 Tilt tilt_from_specific_force(const Eigen::Vector3d& f_body);
 
+// Ry(pitch) Rx(roll) m: a body vector in the level frame that keeps the body's yaw (x forward
+// and y left, horizontal; z up). m_body = R^T B with R = Rz Ry Rx, so this is Rz^T B.
+Eigen::Vector3d level(const Eigen::Vector3d& m_body, const Tilt& tilt);
+
 // Eq. 1 for a levelled field (x forward, y left): heading = atan2(m_y, m_x), clockwise from
 // magnetic north, in [0, 2 pi). The paper's -atan2(H_y, H_x) is the same with y to the right.
 double level_heading_rad(const Eigen::Vector2d& level_field_uT);

@@ -1,0 +1,54 @@
+#include "pdrnav/io/csv_output_file.hpp"
+
+#include <cerrno>
+#include <cstring>
+
+#include "pdrnav/common/error.hpp"
+
+namespace pdrnav {
+
+CsvOutputFile::CsvOutputFile(const std::string& path, const char* header, const char* what) : path_(path) {
+  if (path == "-") {
+    file_ = stdout;
+  } else {
+    file_ = std::fopen(path.c_str(), "w");
+    owned_ = true;
+    if (!file_) throw InputError(path, 0, std::string("cannot write ") + what + ": " + std::strerror(errno));
+  }
+  std::fprintf(file_, "%s\n", header);
+}
+
+CsvOutputFile::~CsvOutputFile() {
+  try {
+    close();
+  } catch (...) {
+    // Destructors must not throw; close() already reported what it could.
+  }
+}
+
+void CsvOutputFile::end_row() {
+  // Flushing every few rows costs nothing at footfall rate and keeps a live file complete up
+  // to the last stride if the process dies.
+  if (++rows_ % 16 == 0) flush();
+}
+
+void CsvOutputFile::flush() {
+  if (file_ && std::fflush(file_) != 0) throw InputError(path_, 0, std::string("write failed: ") + std::strerror(errno));
+}
+
+void CsvOutputFile::close() {
+  if (!file_) return;
+  std::FILE* f = file_;
+  file_ = nullptr;
+  const bool failed = std::fflush(f) != 0 || (owned_ && std::fclose(f) != 0);
+  if (failed) throw InputError(path_, 0, std::string("write failed: ") + std::strerror(errno));
+}
+
+std::string CsvOutputFile::quote(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+}  // namespace pdrnav

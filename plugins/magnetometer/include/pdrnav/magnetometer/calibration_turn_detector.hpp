@@ -1,0 +1,53 @@
+#pragma once
+// The trigger of the background calibration (paper section 3.5): notices on its own when the
+// walker has turned a full circle about the vertical, judged by the PDR heading (the gyros,
+// which no magnetic disturbance can fool), and hands over the body-frame field vectors of
+// that turn for the fit. Whether the stretch was magnetically quiet is the fit's gates'
+// verdict (outliers, residual, field radius against IGRF): a disturbance bends the circle.
+#include <cstddef>
+#include <deque>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace pdrnav::magnetometer {
+
+struct TurnDetectorParams {
+  // Net turn that counts as a full circle. Not 360: a circle walked exactly once measures
+  // 359.x deg with a gyro scale error and would never count. The coverage gate then checks
+  // that the fitted points really go all the way round.
+  double turn_deg = 340.0;
+  double max_duration_s = 120.0;  // a slower turn mixes places and gathers gyro drift
+  std::size_t min_points = 12;    // footfalls with a field reading (a 3.5-m circle gives ~16)
+};
+
+struct TurnPoint {
+  double t = 0.0;
+  Eigen::Vector3d field_uT = Eigen::Vector3d::Zero();  // raw stance-mean field, body frame
+  double pdr_heading_rad = 0.0;                        // unwrapped, clockwise
+};
+
+class CalibrationTurnDetector {
+ public:
+  explicit CalibrationTurnDetector(const TurnDetectorParams& params = {});
+
+  // One footfall: its PDR heading increment (clockwise, rad) and its field reading if it
+  // has one. True when the footfalls of the last full turn are ready in turn().
+  bool add(double t, double pdr_heading_increment_rad, const std::optional<Eigen::Vector3d>& field_uT);
+  const std::vector<TurnPoint>& turn() const { return turn_; }
+  // After the fit: accepted starts afresh; rejected drops the first half of the turn, so a
+  // walker still circling gets another try half a turn later.
+  void consume(bool accepted);
+
+  const TurnDetectorParams& params() const { return p_; }
+
+ private:
+  TurnDetectorParams p_;
+  std::deque<TurnPoint> points_;
+  double heading_rad_ = 0.0;
+  std::size_t turn_start_ = 0;  // index in points_ of turn().front()
+  std::vector<TurnPoint> turn_;
+};
+
+}  // namespace pdrnav::magnetometer

@@ -1,0 +1,131 @@
+#pragma once
+// The magnetometer heading module as one class, apart from the plugin ABI (the plugin glue
+// in magnetometer_plugin.cpp only converts types): at each footfall
+//   stance-mean field -> levelled with the accelerometer tilt (Eq. 1's tilt compensation)
+//   -> calibration (Eqs. 2-15, learned in the background at full turns, section 3.5)
+//   -> true heading (+ declination) -> disturbance check (section 4.1)
+//   -> heading Kalman filter [heading, bias] (section 4.2, Eqs. 16-22)
+//   -> the absolute heading and its variance for the host's fusion.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "pdrnav/magnetometer/calibration_gates.hpp"
+#include "pdrnav/magnetometer/calibration_store.hpp"
+#include "pdrnav/magnetometer/calibration_turn_detector.hpp"
+#include "pdrnav/magnetometer/disturbance_detector.hpp"
+#include "pdrnav/magnetometer/heading_filter.hpp"
+#include "pdrnav/magnetometer/magnetometer_calibration.hpp"
+
+namespace pdrnav::magnetometer {
+
+// The site's IGRF field (the host's site_field service).
+struct ReferenceField {
+  double latitude_deg = 0.0, longitude_deg = 0.0, altitude_m = 0.0;
+  double declination_rad = 0.0;
+  double inclination_rad = 0.0;  // positive down
+  double total_uT = 0.0;
+  double horizontal_uT = 0.0;
+};
+
+struct ModuleParams {
+  CalibratorOptions calibrator;
+  CalibrationGateParameters gates = background_gates();
+  TurnDetectorParams turn;
+  DisturbanceParams disturbance;
+  HeadingFilterParams filter;
+  bool background_calibration = true;  // fit at every full turn (section 3.5)
+  std::string calibration_file;        // load at start, write each accepted fit; "" = neither
+  // Declination (rad, east): explicit, else the site's IGRF value, else 0 (magnetic headings).
+  std::optional<double> declination_rad;
+  // With a known site, scale the corrected horizontal field to IGRF's H and fix the vertical
+  // offset to IGRF's Z, so field strength and dip can be judged against IGRF.
+  bool scale_to_reference = true;
+
+  // One point per footfall: a 3.5-m calibration circle gives ~16 points ~25 deg apart.
+  static CalibrationGateParameters background_gates() {
+    CalibrationGateParameters g;
+    g.min_points = 12;
+    g.max_azimuth_gap_deg = 45.0;
+    return g;
+  }
+};
+
+struct ModuleInput {
+  double t = 0.0;
+  double dt_s = 0.0;                   // since the previous footfall
+  double pdr_heading_increment_rad = 0.0;
+  bool has_mag = false;
+  Eigen::Vector3d mag_body_uT = Eigen::Vector3d::Zero();  // stance mean, body FLU
+  Tilt tilt;                           // accelerometer roll/pitch at the footfall
+  bool fused_absolute = true;          // whether the host's heading (a seed) is absolute
+};
+
+struct ModuleOutput {
+  bool has_heading = false;
+  double heading_rad = 0.0;            // true north, compass
+  double variance_rad2 = 0.0;
+  bool disturbed = false;
+  bool calibrating = false;            // no calibration yet
+  bool rejected = false;               // the filter's innovation gate refused the reading
+  bool calibrated_now = false;         // a background fit was accepted at this footfall
+  std::string status;
+  std::vector<std::pair<std::string, double>> values;
+};
+
+struct ModuleStatistics {
+  std::uint64_t footfalls = 0;
+  std::uint64_t measurements = 0;      // footfalls with a calibrated heading
+  std::uint64_t flagged = 0;
+  std::uint64_t updates = 0;           // applied to the filter
+  std::uint64_t calibration_attempts = 0;
+  std::uint64_t calibrations_accepted = 0;
+  std::string last_rejection;          // the gates' reason for the last refused fit
+};
+
+class MagnetometerHeadingModule {
+ public:
+  using Log = std::function<void(bool warning, const std::string&)>;
+
+  // Loads params.calibration_file when set (missing/corrupt/foreign: a warning, uncalibrated).
+  MagnetometerHeadingModule(const ModuleParams& params, std::optional<ReferenceField> reference, Log log);
+
+  // Host handover (applied at the next footfall, which tells whether it is absolute).
+  void seed(double heading_rad, double variance_rad2);
+  ModuleOutput on_footfall(const ModuleInput& in);
+
+  bool calibrated() const { return calibration_.has_value(); }
+  const std::optional<MagnetometerCalibration>& calibration() const { return calibration_; }
+  const ModuleStatistics& statistics() const { return stats_; }
+  const DisturbanceDetector& detector() const { return detector_; }
+  const HeadingKalmanFilter& filter() const { return filter_; }
+  double declination_rad() const { return declination_rad_; }
+  const ModuleParams& params() const { return p_; }
+
+ private:
+  // levelled_input: c was fitted to tilt-compensated vectors (pdrnav calibrate), so it applies
+  // after levelling; else before (the background fit).
+  void use_calibration(const MagnetometerCalibration& c, bool levelled_input);
+  void try_background_calibration(double t);
+  void fit_reference(MagnetometerCalibration& c) const;
+
+  ModuleParams p_;
+  std::optional<ReferenceField> reference_;
+  Log log_;
+  double declination_rad_ = 0.0;
+  std::optional<MagnetometerCalibration> calibration_;
+  bool calibration_levelled_ = false;
+  CalibrationTurnDetector turns_;
+  DisturbanceDetector detector_;
+  HeadingKalmanFilter filter_;
+  std::optional<std::pair<double, double>> pending_seed_;
+  bool calibrated_now_ = false;
+  ModuleStatistics stats_;
+};
+
+}  // namespace pdrnav::magnetometer

@@ -1,0 +1,213 @@
+#include "pdrnav/magnetometer/magnetometer_heading_module.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <limits>
+#include <numbers>
+
+namespace pdrnav::magnetometer {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+double wrap_2pi(double a) {
+  a = std::fmod(a, kTwoPi);
+  return a < 0.0 ? a + kTwoPi : a;
+}
+
+std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, fmt, a, b, c);
+  return buf;
+}
+
+}  // namespace
+
+MagnetometerHeadingModule::MagnetometerHeadingModule(const ModuleParams& params, std::optional<ReferenceField> reference,
+                                                     Log log)
+    : p_(params),
+      reference_(reference),
+      log_(std::move(log)),
+      turns_(params.turn),
+      detector_(params.disturbance),
+      filter_(params.filter) {
+  if (p_.declination_rad) {
+    declination_rad_ = *p_.declination_rad;
+  } else if (reference_) {
+    declination_rad_ = reference_->declination_rad;
+  } else if (log_) {
+    log_(true, "no site and no declination_deg: headings are magnetic, not true");
+  }
+  if (reference_) {
+    detector_.set_reference(reference_->total_uT, reference_->inclination_rad);
+    if (!p_.gates.reference_horizontal_uT) p_.gates.reference_horizontal_uT = reference_->horizontal_uT;
+    // IGRF's vertical component, body-up: a levelled z of -Z (Z positive down).
+    p_.calibrator.reference_vertical_uT = -reference_->total_uT * std::sin(reference_->inclination_rad);
+  }
+  if (p_.calibration_file.empty()) return;
+  const LoadResult loaded = load_calibration(p_.calibration_file);
+  if (!loaded.ok()) {
+    if (log_)
+      log_(true, loaded.message + (p_.background_calibration ? "; uncalibrated until the first full turn"
+                                                             : "; uncalibrated (background calibration is off)"));
+    return;
+  }
+  use_calibration(loaded.value->calibration, loaded.value->origin.levelled_input);
+  if (log_) log_(false, p_.calibration_file + ": calibration loaded");
+}
+
+void MagnetometerHeadingModule::use_calibration(const MagnetometerCalibration& c, bool levelled_input) {
+  calibration_ = c;
+  calibration_levelled_ = levelled_input;
+  // A new calibration changes the corrected field: the start-up reference (if any) and the
+  // turn-rate history belong to the old one.
+  detector_.reset();
+  if (reference_) detector_.set_reference(reference_->total_uT, reference_->inclination_rad);
+}
+
+void MagnetometerHeadingModule::seed(double heading_rad, double variance_rad2) {
+  pending_seed_ = std::make_pair(heading_rad, variance_rad2);
+}
+
+void MagnetometerHeadingModule::fit_reference(MagnetometerCalibration& c) const {
+  // Eq. 15 maps the ellipse onto a circle of the ellipse's own mean radius; the sensor's
+  // common scale error stays in it. IGRF's H removes it, so |B| and dip compare with IGRF.
+  if (!reference_ || !p_.scale_to_reference || !(c.field_radius_uT > 0.0)) return;
+  c.soft_iron_correction *= reference_->horizontal_uT / c.field_radius_uT;
+  c.field_radius_uT = reference_->horizontal_uT;
+}
+
+void MagnetometerHeadingModule::try_background_calibration(double t) {
+  const auto& turn = turns_.turn();
+  ++stats_.calibration_attempts;
+  std::vector<Eigen::Vector3d> m;
+  m.reserve(turn.size());
+  for (const auto& p : turn) m.push_back(p.field_uT);
+  GateVerdict verdict;
+  CalibrationResult r;
+  try {
+    r = MagnetometerCalibrator(p_.calibrator).calibrate(m);
+    verdict = check_calibration(r.calibration, p_.gates);
+  } catch (const std::exception& e) {
+    verdict.failures.push_back({Gate::kConvergence, e.what()});
+  }
+  const std::string when = format("full turn of %.0f footfalls, t %.1f to %.1f s", static_cast<double>(turn.size()),
+                                  turn.front().t, t);
+  const double t_start = turn.front().t;
+  turns_.consume(verdict.accepted());  // invalidates turn
+  if (!verdict.accepted()) {
+    stats_.last_rejection = verdict.summary();
+    if (log_) log_(false, "calibration at " + when + " rejected: " + stats_.last_rejection);
+    return;
+  }
+  fit_reference(r.calibration);
+  use_calibration(r.calibration, false);
+  ++stats_.calibrations_accepted;
+  calibrated_now_ = true;
+  if (log_)
+    log_(false, "calibration at " + when +
+                    format(" accepted: hard iron %.2f, %.2f uT, axis ratio %.3f", r.calibration.hard_iron_uT.x(),
+                           r.calibration.hard_iron_uT.y(), r.calibration.stats.axis_ratio));
+  if (p_.calibration_file.empty()) return;
+  StoredCalibration stored{r.calibration, {}};
+  stored.origin.data_t_start_s = t_start;
+  stored.origin.data_t_end_s = t;
+  stored.origin.source = "background calibration";
+  stored.origin.levelled_input = false;
+  if (reference_) stored.origin.site = CalibrationSite{reference_->latitude_deg, reference_->longitude_deg, reference_->altitude_m};
+  try {
+    save_calibration(p_.calibration_file, stored);
+  } catch (const std::exception& e) {
+    // Navigation goes on with the new calibration; only the next walk's start is affected.
+    if (log_) log_(true, std::string("cannot save the calibration: ") + e.what());
+  }
+}
+
+ModuleOutput MagnetometerHeadingModule::on_footfall(const ModuleInput& in) {
+  ++stats_.footfalls;
+  calibrated_now_ = false;
+  if (pending_seed_) {
+    // A relative host heading (nothing absolute has set it yet) is no prior for an absolute
+    // sensor: the first good magnetometer heading seeds the filter instead.
+    if (in.fused_absolute) {
+      filter_.seed(pending_seed_->first, pending_seed_->second);
+    } else {
+      filter_.reset();
+    }
+    pending_seed_.reset();
+  }
+  if (filter_.seeded()) filter_.predict(in.pdr_heading_increment_rad, in.dt_s);
+
+  const bool finite = in.has_mag && in.mag_body_uT.allFinite() && std::isfinite(in.tilt.roll_rad) &&
+                      std::isfinite(in.tilt.pitch_rad);
+  std::optional<Eigen::Vector3d> body;
+  if (finite) body = in.mag_body_uT;
+  // The turn's body vectors are fitted as they are (the paper's "rotating the magnetometer
+  // horizontally": a stance foot on flat ground is level within a degree or two), and the
+  // correction is applied in the body frame before levelling, where hard and soft iron live:
+  // on a 14 deg slope a levelled-frame correction misplaces the hard iron by ~0.2 uT (0.5 deg).
+  if (p_.background_calibration && turns_.add(in.t, in.pdr_heading_increment_rad, body))
+    try_background_calibration(in.t);
+
+  ModuleOutput out;
+  out.calibrating = !calibration_;
+  out.calibrated_now = calibrated_now_;
+  double mag_heading = std::numeric_limits<double>::quiet_NaN();
+  DisturbanceResult d;
+  if (body && calibration_) {
+    const Eigen::Vector3d c =
+        calibration_levelled_ ? calibration_->apply(level(*body, in.tilt)) : level(calibration_->apply(*body), in.tilt);
+    mag_heading = wrap_2pi(level_heading_rad(c.head<2>()) + declination_rad_);
+    DisturbanceInput di;
+    di.field_magnitude_uT = c.norm();
+    di.dip_rad = std::atan2(-c.z(), c.head<2>().norm());
+    di.mag_heading_rad = mag_heading;
+    di.pdr_heading_increment_rad = in.pdr_heading_increment_rad;
+    di.dt_s = in.dt_s;
+    d = detector_.update(di);
+    ++stats_.measurements;
+    out.disturbed = d.disturbed;
+    stats_.flagged += d.disturbed;
+    if (!d.disturbed) {
+      const UpdateOutcome u = filter_.update(mag_heading);
+      out.rejected = u == UpdateOutcome::rejected;
+      stats_.updates += u == UpdateOutcome::applied || u == UpdateOutcome::forced || u == UpdateOutcome::seeded;
+    }
+    out.values = {{"mag_heading_deg", mag_heading / kDeg},
+                  {"field_uT", di.field_magnitude_uT},
+                  {"dip_deg", di.dip_rad / kDeg},
+                  {"field_error_pct", 100.0 * d.field_error_fraction},
+                  {"dip_error_deg", d.dip_error_rad / kDeg},
+                  {"turn_rate_error_deg_s", d.turn_rate_error_rad_s / kDeg}};
+  } else {
+    detector_.skip(in.pdr_heading_increment_rad, in.dt_s);
+  }
+  out.values.emplace_back("disturbed", out.disturbed ? 1.0 : 0.0);
+  out.values.emplace_back("innovation_deg", filter_.last_innovation_rad() / kDeg);
+  out.values.emplace_back("bias_deg_h", filter_.bias_rad_s() / kDeg * 3600.0);
+  out.values.emplace_back("calibrations", static_cast<double>(stats_.calibrations_accepted));
+
+  if (filter_.seeded()) {
+    out.has_heading = true;
+    out.heading_rad = filter_.heading_rad();
+    out.variance_rad2 = filter_.heading_variance_rad2();
+  }
+  if (!calibration_) {
+    out.status = stats_.calibration_attempts ? "uncalibrated: " + stats_.last_rejection
+                                             : "uncalibrated: walk a full circle in a clear spot";
+  } else if (out.disturbed) {
+    out.status = format("disturbed (field %+.1f %%, dip %+.1f deg): gyro only", 100.0 * d.field_error_fraction,
+                        d.dip_error_rad / kDeg);
+  } else if (std::isfinite(mag_heading)) {
+    out.status = format("magnetic heading %.1f deg, filter sigma %.2f deg", mag_heading / kDeg,
+                        std::sqrt(filter_.heading_variance_rad2()) / kDeg);
+  } else {
+    out.status = "no magnetometer reading";
+  }
+  return out;
+}
+
+}  // namespace pdrnav::magnetometer
