@@ -30,10 +30,12 @@ aiding:
           max_radius_deviation_fraction: 0.15   # against IGRF's horizontal field
           max_turn_duration_s: 120
         disturbance:
-          field_threshold_pct: 8      # |F - F_ref| / F_ref
-          dip_threshold_deg: 3
-          turn_rate_threshold_deg_s: 7
-          hold_measurements: 3        # the flag stays up this many readings more
+          field_threshold_pct: 4      # |F - F_ref| / F_ref
+          dip_threshold_deg: 2
+          turn_rate_threshold_deg_s: 3
+          hold_measurements: 1        # the flag stays up this many readings more
+          heading_consistency_deg: 3  # against the gyro-propagated heading
+          relock_measurements: 5      # steadily off it, all else clean: the gyros drifted
         filter:
           mag_heading_sigma_deg: 1.5  # R of Eq. 20
           heading_process_noise_deg2_s: 4.9e-3   # gyro ARW^2 (nIMU 4.2 deg/sqrt(h))

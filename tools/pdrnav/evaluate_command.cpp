@@ -22,6 +22,7 @@ struct EvaluateOptions {
   std::string stride_times;
   std::string truth;
   std::optional<double> align_m;
+  std::string aid_log;
   bool loop = false;
   bool json = false;
   double tolerance_s = eval::GcpOptions{}.match_tolerance_s;
@@ -63,6 +64,11 @@ void add_evaluate_command(CLI::App& app) {
                       "METRES away (no mirror)")
           ->type_name("METRES")
           ->check(CLI::PositiveNumber);
+  auto* aid_log = cmd->add_option("--aid-log", opt->aid_log,
+                                  "With --truth: also score the aids' disturbance flags (`pdrnav run --aid-log`) "
+                                  "against the simulated anomalies")
+                      ->check(CLI::ExistingFile);
+  aid_log->needs(truth);
   strides->needs(gcp);
   tolerance->needs(gcp);
   align->needs(truth);
@@ -77,7 +83,18 @@ void add_evaluate_command(CLI::App& app) {
       options.align_min_distance_m = opt->align_m;
       const auto score = eval::score_truth(track, opt->truth, options);
       const auto seed = eval::read_sim_seed(eval::sim_truth_files(opt->truth).meta);
-      out = opt->json ? eval::to_json(score, seed) + "\n" : eval::format_table(score, seed);
+      std::vector<eval::DisturbanceScore> flags;
+      const eval::DisturbanceClasses classes;
+      if (!opt->aid_log.empty()) {
+        const auto footfalls = eval::read_sim_footfalls_csv(eval::sim_truth_files(opt->truth).footfalls);
+        try {
+          flags = eval::score_disturbance_flags(eval::read_aid_log_csv(opt->aid_log), footfalls, classes);
+        } catch (const std::invalid_argument& e) {
+          throw std::runtime_error(eval::sim_truth_files(opt->truth).footfalls + ": " + e.what());
+        }
+      }
+      out = opt->json ? eval::to_json(score, seed, opt->aid_log.empty() ? nullptr : &flags) + "\n"
+                      : eval::format_table(score, seed) + (opt->aid_log.empty() ? "" : eval::format_table(flags, classes));
     } else {
       const auto truth = eval::read_gcp_ground_truth(
           opt->gcp, eval::resolve_stride_times_path(opt->gcp, opt->stride_times));

@@ -17,19 +17,61 @@ std::string_view trim(std::string_view s) {
   return s.substr(first, last - first + 1);
 }
 
+void put(std::vector<std::string>& out, std::size_t n, std::string_view cell) {
+  if (n < out.size()) {
+    out[n].assign(cell);
+  } else {
+    out.emplace_back(cell);
+  }
+}
+
+// RFC 4180 quoting, as our writers quote instance and context names and aid statuses:
+// "a, ""b""" is the cell a, "b". Only for lines that hold a quote (the rare case).
+std::size_t split_quoted(std::string_view line, std::vector<std::string>& out) {
+  std::size_t n = 0;
+  std::string cell;
+  std::size_t i = 0;
+  while (true) {
+    cell.clear();
+    const std::size_t start = i;
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    if (i < line.size() && line[i] == '"') {
+      for (++i; i < line.size(); ++i) {
+        if (line[i] != '"') {
+          cell += line[i];
+        } else if (i + 1 < line.size() && line[i + 1] == '"') {
+          cell += '"';
+          ++i;
+        } else {
+          ++i;
+          break;
+        }
+      }
+      const auto comma = line.find(',', i);
+      put(out, n++, cell);
+      if (comma == std::string_view::npos) break;
+      i = comma + 1;
+    } else {
+      const auto comma = line.find(',', start);
+      put(out, n++, trim(line.substr(start, comma - start)));
+      if (comma == std::string_view::npos) break;
+      i = comma + 1;
+    }
+  }
+  return n;
+}
+
 // Into `out`, reusing its strings' storage: long truth files have hundreds of thousands of rows.
 void split(std::string_view line, std::vector<std::string>& out) {
+  if (line.find('"') != std::string_view::npos) {
+    out.resize(split_quoted(line, out));
+    return;
+  }
   std::size_t n = 0;
   std::size_t start = 0;
   while (true) {
     const auto comma = line.find(',', start);
-    const auto cell = trim(line.substr(start, comma - start));
-    if (n < out.size()) {
-      out[n].assign(cell);
-    } else {
-      out.emplace_back(cell);
-    }
-    ++n;
+    put(out, n++, trim(line.substr(start, comma - start)));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }

@@ -92,6 +92,20 @@ std::string format_table(const LoopScore& s) {
   return out;
 }
 
+std::string format_table(const std::vector<DisturbanceScore>& scores, const DisturbanceClasses& c) {
+  std::string out = "disturbance flags (inside: anomaly >= " + fixed(c.inside_heading_deg, 1) + " deg or " +
+                    fixed(c.inside_field_uT, 1) + " uT; outside: < " + fixed(c.outside_heading_deg, 1) + " deg and < " +
+                    fixed(c.outside_field_uT, 1) + " uT)\n";
+  out += context_row("instance", {"class", "footfalls", "flagged", "flagged_%"});
+  for (const auto& d : scores) {
+    const std::pair<const char*, const FlagCount*> classes[] = {
+        {"inside", &d.inside}, {"outside", &d.outside}, {"grey", &d.grey}, {"calibrating", &d.calibrating}};
+    for (const auto& [name, k] : classes)
+      out += context_row(d.instance, {name, std::to_string(k->footfalls), std::to_string(k->flagged), fixed(k->flagged_pct(), 1)});
+  }
+  return out;
+}
+
 std::string format_table(const TruthScore& s, std::optional<std::uint64_t> seed) {
   std::string out = "truth: " + std::to_string(s.footfalls) + " footfalls in the track, " +
                     std::to_string(s.truth_footfalls) + " truth stances";
@@ -164,7 +178,8 @@ std::string to_json(const LoopScore& s) {
   return w.str();
 }
 
-std::string to_json(const TruthScore& s, std::optional<std::uint64_t> seed) {
+std::string to_json(const TruthScore& s, std::optional<std::uint64_t> seed,
+                    const std::vector<DisturbanceScore>* disturbance) {
   JsonWriter w;
   w.begin_object()
       .field("mode", "truth")
@@ -213,6 +228,18 @@ std::string to_json(const TruthScore& s, std::optional<std::uint64_t> seed) {
   }
   w.end_object();
   if (seed) w.field("seed", *seed);
+  if (disturbance) {
+    w.key("disturbance").begin_array();
+    for (const auto& d : *disturbance) {
+      w.begin_object().field("instance", d.instance);
+      const std::pair<const char*, const FlagCount*> classes[] = {
+          {"inside", &d.inside}, {"outside", &d.outside}, {"grey", &d.grey}, {"calibrating", &d.calibrating}};
+      for (const auto& [name, c] : classes)
+        w.key(name).begin_object().field("footfalls", c->footfalls).field("flagged", c->flagged).field("flagged_pct", c->flagged_pct()).end_object();
+      w.field("unmatched", d.unmatched).end_object();
+    }
+    w.end_array();
+  }
   w.end_object();
   return w.str();
 }

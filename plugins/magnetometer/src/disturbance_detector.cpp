@@ -89,7 +89,7 @@ DisturbanceResult DisturbanceDetector::update(const DisturbanceInput& in) {
                      std::isfinite(in.mag_heading_rad) &&
                      std::isfinite(in.pdr_heading_increment_rad) && std::isfinite(in.dt_s) &&
                      in.field_magnitude_uT > 0.0;
-  r.field_error_fraction = r.dip_error_rad = r.turn_rate_error_rad_s = kNaN;
+  r.field_error_fraction = r.dip_error_rad = r.turn_rate_error_rad_s = r.heading_error_rad = kNaN;
   if (!valid) {
     r.invalid_input = true;
     ++stats_.invalid_inputs;
@@ -116,12 +116,34 @@ DisturbanceResult DisturbanceDetector::update(const DisturbanceInput& in) {
           disagreement / std::max(dt_since_prev_s_, p_.min_turn_rate_interval_s);
       r.turn_rate = std::abs(r.turn_rate_error_rad_s) > p_.turn_rate_threshold_deg_s * kDeg;
     }
-    prev_mag_heading_rad_ = in.mag_heading_rad;
+    if (p_.heading_consistency && std::isfinite(in.predicted_heading_rad) && in.predicted_variance_rad2 >= 0.0) {
+      r.heading_error_rad = wrap_pi(in.mag_heading_rad - in.predicted_heading_rad);
+      const double limit =
+          std::max(p_.heading_consistency_deg * kDeg, p_.consistency_sigmas * std::sqrt(in.predicted_variance_rad2));
+      r.heading = std::abs(r.heading_error_rad) > limit;
+    }
   }
-  pdr_increment_since_prev_rad_ = 0.0;
-  dt_since_prev_s_ = 0.0;
-
-  const bool fired = r.field_strength || r.dip || r.turn_rate || r.invalid_input;
+  if (r.heading && !(r.field_strength || r.dip || r.turn_rate || r.invalid_input || r.no_reference)) {
+    heading_only_run_.push_back(r.heading_error_rad);
+    const auto [lo, hi] = std::minmax_element(heading_only_run_.begin(), heading_only_run_.end());
+    if (*hi - *lo > p_.heading_consistency_deg * kDeg) heading_only_run_.erase(heading_only_run_.begin(), lo < hi ? lo + 1 : hi + 1);
+    if (p_.relock_measurements > 0 && heading_only_run_.size() >= p_.relock_measurements) {
+      r.heading = false;
+      r.relock = true;
+      heading_only_run_.clear();
+      hold_remaining_ = 0;
+    }
+  } else {
+    heading_only_run_.clear();
+  }
+  const bool fired = r.field_strength || r.dip || r.turn_rate || r.heading || r.invalid_input;
+  // The next rate is taken from the last reading nothing fired on: a rate against a bent
+  // heading would flag the first clean reading after a one-footfall anomaly as well.
+  if (valid && !fired) {
+    prev_mag_heading_rad_ = in.mag_heading_rad;
+    pdr_increment_since_prev_rad_ = 0.0;
+    dt_since_prev_s_ = 0.0;
+  }
   if (fired) {
     hold_remaining_ = p_.hold_measurements;
   } else if (hold_remaining_ > 0) {
@@ -133,6 +155,8 @@ DisturbanceResult DisturbanceDetector::update(const DisturbanceInput& in) {
   stats_.field_strength_triggers += r.field_strength;
   stats_.dip_triggers += r.dip;
   stats_.turn_rate_triggers += r.turn_rate;
+  stats_.heading_triggers += r.heading;
+  stats_.relocks += r.relock;
   stats_.held += r.held;
   stats_.no_reference += r.no_reference;
   stats_.flagged += r.disturbed;

@@ -157,9 +157,13 @@ ModuleOutput MagnetometerHeadingModule::on_footfall(const ModuleInput& in) {
   out.calibrated_now = calibrated_now_;
   double mag_heading = std::numeric_limits<double>::quiet_NaN();
   DisturbanceResult d;
-  if (body && calibration_) {
-    const Eigen::Vector3d c =
-        calibration_levelled_ ? calibration_->apply(level(*body, in.tilt)) : level(calibration_->apply(*body), in.tilt);
+  // Uncalibrated, the readings are taken as they come (the sensor's own factory calibration):
+  // still good enough to watch for disturbances, not (by default) to steer the heading.
+  const bool steer = calibration_ || p_.aid_uncalibrated;
+  if (body) {
+    const Eigen::Vector3d c = !calibration_         ? level(*body, in.tilt)
+                              : calibration_levelled_ ? calibration_->apply(level(*body, in.tilt))
+                                                      : level(calibration_->apply(*body), in.tilt);
     mag_heading = wrap_2pi(level_heading_rad(c.head<2>()) + declination_rad_);
     DisturbanceInput di;
     di.field_magnitude_uT = c.norm();
@@ -167,11 +171,21 @@ ModuleOutput MagnetometerHeadingModule::on_footfall(const ModuleInput& in) {
     di.mag_heading_rad = mag_heading;
     di.pdr_heading_increment_rad = in.pdr_heading_increment_rad;
     di.dt_s = in.dt_s;
+    if (filter_.seeded()) {
+      di.predicted_heading_rad = filter_.heading_rad();
+      di.predicted_variance_rad2 = filter_.heading_variance_rad2();
+    }
     d = detector_.update(di);
     ++stats_.measurements;
     out.disturbed = d.disturbed;
     stats_.flagged += d.disturbed;
-    if (!d.disturbed) {
+    if (d.relock && steer) {
+      // Steadily off the gyro-propagated heading while strength, dip and rate are right: the
+      // prediction drifted (a long disturbance), not the field. Start over from the sensor.
+      const double r = p_.filter.mag_heading_sigma_deg * kDeg;
+      filter_.seed(mag_heading, r * r);
+      ++stats_.updates;
+    } else if (!d.disturbed && steer) {
       const UpdateOutcome u = filter_.update(mag_heading);
       out.rejected = u == UpdateOutcome::rejected;
       stats_.updates += u == UpdateOutcome::applied || u == UpdateOutcome::forced || u == UpdateOutcome::seeded;
@@ -181,7 +195,10 @@ ModuleOutput MagnetometerHeadingModule::on_footfall(const ModuleInput& in) {
                   {"dip_deg", di.dip_rad / kDeg},
                   {"field_error_pct", 100.0 * d.field_error_fraction},
                   {"dip_error_deg", d.dip_error_rad / kDeg},
-                  {"turn_rate_error_deg_s", d.turn_rate_error_rad_s / kDeg}};
+                  {"turn_rate_error_deg_s", d.turn_rate_error_rad_s / kDeg},
+                  {"heading_error_deg", d.heading_error_rad / kDeg},
+                  {"criteria", static_cast<double>(d.field_strength * 1 + d.dip * 2 + d.turn_rate * 4 + d.heading * 8 +
+                                                   d.held * 16 + d.no_reference * 32 + d.relock * 64)}};
   } else {
     detector_.skip(in.pdr_heading_increment_rad, in.dt_s);
   }

@@ -35,6 +35,7 @@ mag::ModuleParams read_params(const Host& h) {
   p.calibration_file = h.path("calibration_file", "");
   p.background_calibration = h.boolean("background_calibration", p.background_calibration);
   p.scale_to_reference = h.boolean("scale_to_reference", p.scale_to_reference);
+  p.aid_uncalibrated = h.boolean("aid_uncalibrated", p.aid_uncalibrated);
   const double declination = h.number("declination_deg", std::numeric_limits<double>::quiet_NaN());
   if (!std::isnan(declination)) p.declination_rad = bounded(h, "declination_deg", 0.0, -180.0, 180.0) * kDeg;
 
@@ -61,6 +62,11 @@ mag::ModuleParams read_params(const Host& h) {
       bounded(h, "disturbance.field_threshold_pct", 100.0 * d.field_strength_threshold_fraction, 0.1, 100.0) / 100.0;
   d.dip_threshold_deg = bounded(h, "disturbance.dip_threshold_deg", d.dip_threshold_deg, 0.1, 90.0);
   d.turn_rate_threshold_deg_s = bounded(h, "disturbance.turn_rate_threshold_deg_s", d.turn_rate_threshold_deg_s, 0.1, 1000.0);
+  d.heading_consistency = h.boolean("disturbance.heading_consistency", d.heading_consistency);
+  d.heading_consistency_deg = bounded(h, "disturbance.heading_consistency_deg", d.heading_consistency_deg, 0.1, 180.0);
+  d.consistency_sigmas = bounded(h, "disturbance.consistency_sigmas", d.consistency_sigmas, 0.0, 100.0);
+  d.relock_measurements =
+      static_cast<std::uint32_t>(count(h, "disturbance.relock_measurements", d.relock_measurements, 0, 1000));
   d.hold_measurements =
       static_cast<std::uint32_t>(count(h, "disturbance.hold_measurements", d.hold_measurements, 0, 1000));
   d.startup_window_measurements = static_cast<std::uint32_t>(

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "pdrnav/eval/disturbance_scoring.hpp"
 #include "pdrnav/eval/scoring.hpp"
 #include "pdrnav/eval/truth_scoring.hpp"
 
@@ -15,6 +16,8 @@ std::string format_table(const GcpScore& score);
 std::string format_table(const LoopScore& score);
 // With the per-context breakdown; `seed` (the simulation's, if known) is only shown.
 std::string format_table(const TruthScore& score, std::optional<std::uint64_t> seed = {});
+// The disturbance-flag scores (one line per instance and class).
+std::string format_table(const std::vector<DisturbanceScore>& scores, const DisturbanceClasses& classes);
 
 // {"mode":"gcp","strides":..,"missed":..,"missed_strides":[..],"footfalls":..,"distance_m":..,
 //  "mean_m":..,"max_m":..,"final_m":..,"mean_pct":..,"max_pct":..,"final_pct":..,
@@ -30,6 +33,9 @@ std::string to_json(const LoopScore& score);
 //  "contexts":{"NAME":{"footfalls":..,"distance_m":..,"mean_m":..,"max_m":..,"drift_m":..,
 //  "drift_pct":..,"vertical_mean_m":..,"heading_mean_abs_deg":..,"heading_max_deg":..},..}
 //  [,"seed":..]}   (anchor_footfall is null unless aligned)
-std::string to_json(const TruthScore& score, std::optional<std::uint64_t> seed = {});
+//  [,"seed":..][,"disturbance":[{"instance":..,"inside":{"footfalls":..,"flagged":..,
+//  "flagged_pct":..},"outside":{..},"grey":{..},"calibrating":{..},"unmatched":..},..]]}
+std::string to_json(const TruthScore& score, std::optional<std::uint64_t> seed = {},
+                    const std::vector<DisturbanceScore>* disturbance = nullptr);
 
 }  // namespace pdrnav::eval

@@ -6,6 +6,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <vector>
+#include <limits>
 #include <optional>
 
 #include <Eigen/Core>
@@ -13,21 +15,39 @@
 namespace pdrnav::magnetometer {
 
 struct DisturbanceParams {
+  // The defaults sit at the tight end of the usual ranges (field 5-10 %, dip 2-5 deg, turn
+  // rates within a few deg/s): stance-averaged, body-frame-calibrated readings are steady.
+  // On the simulated trail (nIMU errors, 0.3 uT noise) clean footfalls stay within 0.45 %,
+  // 0.6 deg and 0.75 deg/s; the LORD walks' sensor within (see docs/accuracy.md).
   // Criterion 1 (section 4.1): |F - F_ref| / F_ref above this flags.
-  double field_strength_threshold_fraction = 0.08;
+  double field_strength_threshold_fraction = 0.04;
   // Dip criterion: |I - I_ref| above this flags.
-  double dip_threshold_deg = 3.0;
-  // Criterion 2 (section 4.1): |magnetometer rate of turn - PDR rate of turn| above this.
-  // Two consecutive 1.5-deg headings differ by 2.1 deg (1 sigma): 7 deg/s over a ~1-s stride
-  // is about 3 sigma; 5 deg/s flagged 4 % of a clean walk once the hold is counted.
-  double turn_rate_threshold_deg_s = 7.0;
+  double dip_threshold_deg = 2.0;
+  // Criterion 2 (section 4.1): |magnetometer rate of turn - PDR rate of turn| above this,
+  // against the last reading nothing fired on.
+  double turn_rate_threshold_deg_s = 3.0;
   // Rates over shorter intervals than this are divided by this instead: two 1.5-deg-noisy
   // headings 0.1 s apart would otherwise "disagree" by 20 deg/s.
   double min_turn_rate_interval_s = 0.5;
   // Intervals longer than this (a gap in the magnetometer data) skip the rate criterion.
   double max_turn_rate_interval_s = 5.0;
-  // "The flag stays in effect for several subsequent magnetometer measurements."
-  std::uint32_t hold_measurements = 3;
+  // Heading consistency (beyond the paper): the magnetometer heading against the heading
+  // carried from the last trusted reading by the gyros (the heading filter's prediction).
+  // A steel rail or a wall bends the field slowly and sideways: 8 deg of heading from 3 uT
+  // moves neither the strength, the dip nor the rate of turn past their thresholds. Flags
+  // when |mag - predicted| exceeds max(this, consistency_sigmas * the prediction's sigma).
+  bool heading_consistency = true;
+  double heading_consistency_deg = 3.0;
+  double consistency_sigmas = 3.0;
+  // A prediction can be wrong too (gyro drift through a long disturbance): after this many
+  // readings in a row on which only this criterion fired, all within heading_consistency_deg
+  // of each other in their offset to the prediction, the magnetometer is believed again
+  // (DisturbanceResult::relock) and the filter re-seeded from it.
+  std::uint32_t relock_measurements = 5;
+  // "The flag stays in effect for several subsequent magnetometer measurements." One: at a
+  // reading per footfall (~1.4 m apart) a steel object rarely spans more, and every held
+  // reading outside it is a false flag (3 held 7 % of a steel building's clean footfalls).
+  std::uint32_t hold_measurements = 1;
 
   // Start-up reference (used when no IGRF reference is set): the median of a window of this
   // many measurements, accepted only if every one of them lies within the tolerances below
@@ -47,6 +67,10 @@ struct DisturbanceInput {
   // PDR (gyro) heading change, clockwise-positive, and the time since the previous footfall.
   double pdr_heading_increment_rad = 0.0;
   double dt_s = 0.0;
+  // The gyro-propagated heading from the last trusted reading (compass, rad) and its
+  // variance (rad^2); NaN when there is none yet (the criterion then stays silent).
+  double predicted_heading_rad = std::numeric_limits<double>::quiet_NaN();
+  double predicted_variance_rad2 = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct DisturbanceResult {
@@ -55,6 +79,8 @@ struct DisturbanceResult {
   bool field_strength = false;
   bool dip = false;
   bool turn_rate = false;
+  bool heading = false;              // disagrees with the gyro-propagated heading
+  bool relock = false;               // ...but steadily so while all else is clean: trust it again
   bool held = false;                 // flagged only because an earlier one fired
   bool no_reference = false;         // flagged because the start-up reference is not ready
   bool invalid_input = false;        // a non-finite input
@@ -62,6 +88,7 @@ struct DisturbanceResult {
   double field_error_fraction = 0.0;
   double dip_error_rad = 0.0;
   double turn_rate_error_rad_s = 0.0;
+  double heading_error_rad = 0.0;    // mag - predicted, wrapped
 };
 
 struct DisturbanceStatistics {
@@ -70,6 +97,8 @@ struct DisturbanceStatistics {
   std::uint64_t field_strength_triggers = 0;
   std::uint64_t dip_triggers = 0;
   std::uint64_t turn_rate_triggers = 0;
+  std::uint64_t heading_triggers = 0;
+  std::uint64_t relocks = 0;
   std::uint64_t held = 0;
   std::uint64_t no_reference = 0;
   std::uint64_t invalid_inputs = 0;
@@ -123,6 +152,8 @@ class DisturbanceDetector {
   double pdr_increment_since_prev_rad_ = 0.0;
   double dt_since_prev_s_ = 0.0;
   std::uint32_t hold_remaining_ = 0;
+  // Offsets to the prediction of the current run of heading-only flags.
+  std::vector<double> heading_only_run_;
   bool last_disturbed_ = false;
   DisturbanceStatistics stats_;
 };

@@ -46,6 +46,10 @@ struct ModuleParams {
   // With a known site, scale the corrected horizontal field to IGRF's H and fix the vertical
   // offset to IGRF's Z, so field strength and dip can be judged against IGRF.
   bool scale_to_reference = true;
+  // Steer the heading with readings taken as they come before any calibration exists (only
+  // for a sensor whose own factory calibration is trusted). Either way they are watched for
+  // disturbances.
+  bool aid_uncalibrated = false;
 
   // One point per footfall: a 3.5-m calibration circle gives ~16 points ~25 deg apart.
   static CalibrationGateParameters background_gates() {
