@@ -28,8 +28,10 @@ if(TARGET pdrnav_unit_tests)
 endif()
 pdrnav_test_binary(integration)
 # `pdrnav calibrate`'s output file is read back with the library.
+# The magnetometer plugin runs under the CLI in test_magnetometer_module.cpp.
 if(TARGET pdrnav_integration_tests)
   target_link_libraries(pdrnav_integration_tests PRIVATE pdrnav::magnetometer)
+  add_dependencies(pdrnav_integration_tests pdrnav_magnetometer_plugin)
 endif()
 pdrnav_test_binary(abi)
 

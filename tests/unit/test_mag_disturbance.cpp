@@ -17,14 +17,16 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kF = 50.0;          // uT
 constexpr double kDip = 65.0 * kDeg;
 
-// A walk with turns: the magnetometer sees the true heading with calibrated-MEMS noise, the
-// PDR increments carry gyro noise. Disturbances are injected by the tests.
+// A walk with turns: the magnetometer sees the true heading with the noise of a calibrated,
+// stance-averaged reading (on the simulated trail clean footfalls stay within 0.45 %, 0.6 deg
+// of dip and 0.75 deg/s; these are 1-sigma values near those bounds' thirds), the PDR
+// increments carry gyro noise. Disturbances are injected by the tests.
 struct Walk {
   std::mt19937 rng{12345};
   double heading = 0.3;
-  double field_noise_uT = 0.5;       // 1 %
-  double dip_noise_deg = 0.7;        // accelerometer tilt at the footfall
-  double heading_noise_deg = 1.5;
+  double field_noise_uT = 0.1;       // 0.2 %
+  double dip_noise_deg = 0.2;        // accelerometer tilt at the footfall
+  double heading_noise_deg = 0.3;
   double gyro_noise_deg = 0.1;       // per stride
 
   DisturbanceInput next(std::size_t k) {
@@ -66,6 +68,28 @@ TEST(MagDisturbance, FieldGeometryLevelsTheField) {
   EXPECT_GT(std::abs(field_geometry(R.transpose() * m_enu, 0.0, 0.0).dip_rad - kDip), 5.0 * kDeg);
 }
 
+// A noisier sensor (1 % field, 0.7 deg dip, 1.5 deg heading per footfall) needs the paper's
+// looser thresholds: with them it is as rarely flagged.
+TEST(MagDisturbance, NoisySensorWithLooseThresholdsIsRarelyFlagged) {
+  DisturbanceParams p;
+  p.field_strength_threshold_fraction = 0.08;
+  p.dip_threshold_deg = 3.0;
+  p.turn_rate_threshold_deg_s = 7.0;
+  DisturbanceDetector det(p);
+  Walk w;
+  w.field_noise_uT = 0.5;
+  w.dip_noise_deg = 0.7;
+  w.heading_noise_deg = 1.5;
+  std::size_t flagged = 0, judged = 0;
+  for (std::size_t k = 0; k < 3000; ++k) {
+    const auto r = det.update(w.next(k));
+    judged += !r.no_reference;
+    flagged += r.disturbed && !r.no_reference;
+  }
+  std::printf("[ figures  ] noisy sensor, loose thresholds: false-flag rate %.2f %%\n", 100.0 * double(flagged) / double(judged));
+  EXPECT_LT(double(flagged) / double(judged), 0.05);
+}
+
 TEST(MagDisturbance, CleanNoisyWalkIsRarelyFlagged) {
   DisturbanceDetector det;
   Walk w;
@@ -80,8 +104,8 @@ TEST(MagDisturbance, CleanNoisyWalkIsRarelyFlagged) {
   }
   ASSERT_TRUE(det.reference().has_value());
   EXPECT_FALSE(det.reference()->from_igrf);
-  EXPECT_NEAR(det.reference()->field_magnitude_uT, kF, 1.0);  // median of 10: sigma ~0.2 uT
-  EXPECT_NEAR(det.reference()->dip_rad, kDip, 1.0 * kDeg);  // sigma ~0.3 deg
+  EXPECT_NEAR(det.reference()->field_magnitude_uT, kF, 0.3);  // median of 10: sigma ~0.04 uT
+  EXPECT_NEAR(det.reference()->dip_rad, kDip, 0.3 * kDeg);  // sigma ~0.08 deg
   const double rate = double(flagged) / double(after_startup);
   const auto& s = det.statistics();
   std::printf("[ figures  ] clean false-flag rate %.2f %% (%zu / %zu; triggers F %llu, I %llu, "
@@ -167,18 +191,27 @@ TEST(MagDisturbance, FlagsTurnRateDisagreementAcrossNorth) {
   auto r = det.update(in);
   EXPECT_FALSE(r.disturbed);
   EXPECT_NEAR(r.turn_rate_error_rad_s, 0.0, 1e-12);
-  // The magnetometer swings 12 deg while the gyro sees nothing: 12 deg/s > 7 deg/s.
-  in.mag_heading_rad = 358.0 * kDeg;
-  in.pdr_heading_increment_rad = 0.0;
-  r = det.update(in);
-  EXPECT_TRUE(r.disturbed && r.turn_rate && !r.field_strength);
-  EXPECT_NEAR(r.turn_rate_error_rad_s, -12.0 * kDeg, 1e-12);
   // Short intervals are divided by the floor, not by 0.1 s.
   in.dt_s = 0.1;
-  in.mag_heading_rad = 359.0 * kDeg;  // +1 deg in 0.1 s: 2 deg/s with the 0.5-s floor
+  in.pdr_heading_increment_rad = 0.0;
+  in.mag_heading_rad = 11.0 * kDeg;  // +1 deg in 0.1 s: 2 deg/s with the 0.5-s floor
   r = det.update(in);
   EXPECT_FALSE(r.turn_rate);
   EXPECT_NEAR(r.turn_rate_error_rad_s, 2.0 * kDeg, 1e-12);
+  // The magnetometer swings 13 deg while the gyro sees nothing: 13 deg/s > 3 deg/s.
+  in.dt_s = 1.0;
+  in.mag_heading_rad = 358.0 * kDeg;
+  r = det.update(in);
+  EXPECT_TRUE(r.disturbed && r.turn_rate && !r.field_strength);
+  EXPECT_NEAR(r.turn_rate_error_rad_s, -13.0 * kDeg, 1e-12);
+  // Back to 11 deg: the rate is taken from the last clean reading (11 deg, 2 s ago), so the
+  // clean reading does not fire; only the one-reading hold flags it.
+  in.mag_heading_rad = 11.0 * kDeg;
+  r = det.update(in);
+  EXPECT_FALSE(r.turn_rate);
+  EXPECT_NEAR(r.turn_rate_error_rad_s, 0.0, 1e-12);
+  EXPECT_TRUE(r.held && r.disturbed);
+  EXPECT_FALSE(det.update(in).disturbed);
 }
 
 TEST(MagDisturbance, SkippedFootfallsAreCarriedIntoTheRate) {
@@ -220,4 +253,51 @@ TEST(MagDisturbance, InvalidInputIsFlagged) {
   const auto r = det.update({std::nan(""), kDip, 0.0, 0.0, 1.0});
   EXPECT_TRUE(r.disturbed && r.invalid_input);
   EXPECT_EQ(det.statistics().invalid_inputs, 1u);
+}
+
+// A sideways bend of the field (a steel rail beside the walkway): strength and dip stay, the
+// rate of turn changes slowly, only the gyro-propagated heading tells.
+TEST(MagDisturbance, HeadingConsistencyFlagsASlowSidewaysBend) {
+  DisturbanceDetector det;
+  det.set_reference(kF, kDip);
+  DisturbanceInput in{kF, kDip, 90.0 * kDeg, 0.0, 1.0};
+  in.predicted_heading_rad = 90.0 * kDeg;
+  in.predicted_variance_rad2 = std::pow(0.5 * kDeg, 2);
+  EXPECT_FALSE(det.update(in).disturbed);
+  // 0.8 deg more per footfall: 0.8 deg/s never fires the rate criterion; past 3 deg this does.
+  int first_flag = -1;
+  for (int k = 1; k <= 8 && first_flag < 0; ++k) {
+    in.mag_heading_rad = (90.0 + 0.8 * k) * kDeg;
+    const auto r = det.update(in);
+    EXPECT_FALSE(r.turn_rate || r.field_strength || r.dip);
+    if (r.heading) first_flag = k;
+  }
+  EXPECT_EQ(first_flag, 4);
+  // The limit widens with the prediction's own uncertainty (3 sigma).
+  in.predicted_variance_rad2 = std::pow(2.0 * kDeg, 2);
+  in.mag_heading_rad = 95.0 * kDeg;
+  EXPECT_FALSE(det.update(in).heading);
+}
+
+// After a long disturbance the prediction itself has drifted: a clean field steadily 30 deg
+// off it is believed again after relock_measurements readings, not flagged forever.
+TEST(MagDisturbance, SteadyOffsetToADriftedPredictionRelocks) {
+  DisturbanceDetector det;
+  det.set_reference(kF, kDip);
+  DisturbanceInput in{kF, kDip, 120.0 * kDeg, 0.0, 1.0};
+  in.predicted_heading_rad = 90.0 * kDeg;
+  in.predicted_variance_rad2 = std::pow(1.0 * kDeg, 2);
+  const auto n = det.params().relock_measurements;
+  for (std::uint32_t k = 1; k < n; ++k) EXPECT_TRUE(det.update(in).heading) << k;
+  const auto r = det.update(in);
+  EXPECT_TRUE(r.relock);
+  EXPECT_FALSE(r.disturbed);
+  EXPECT_EQ(det.statistics().relocks, 1u);
+  // An offset that keeps moving (a varying disturbance) never relocks.
+  DisturbanceDetector moving;
+  moving.set_reference(kF, kDip);
+  for (std::uint32_t k = 0; k < 3 * n; ++k) {
+    in.mag_heading_rad = (120.0 + (k % 2 ? 4.0 : -4.0)) * kDeg;
+    EXPECT_FALSE(moving.update(in).relock);
+  }
 }

@@ -1,0 +1,209 @@
+// The magnetometer heading module as a whole (plugins/magnetometer, the class behind the
+// plugin): background calibration at a full turn, true heading with the declination, the
+// calibration file across walks, the handover rules, and disturbances keeping the filter out.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "pdrnav/magnetometer/calibration_store.hpp"
+#include "pdrnav/magnetometer/calibration_turn_detector.hpp"
+#include "pdrnav/magnetometer/magnetometer_heading_module.hpp"
+
+using namespace pdrnav::magnetometer;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+double wrap_pi(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+
+// A site like the trail scenario's: F 45.7 uT, I 58 deg, declination 11 deg east.
+ReferenceField site() {
+  ReferenceField r;
+  r.total_uT = 45.7;
+  r.inclination_rad = 58.0 * kDeg;
+  r.horizontal_uT = r.total_uT * std::cos(r.inclination_rad);
+  r.declination_rad = 11.0 * kDeg;
+  return r;
+}
+
+// Footfalls of a walker with a distorted magnetometer (m = G b + h in the body frame) on
+// level ground: a calibration circle of `circle` footfalls, then straight legs and corners.
+struct Walker {
+  ReferenceField ref = site();
+  Eigen::Matrix3d G = (Eigen::Matrix3d() << 1.04, 0.03, 0.01, 0.03, 0.97, -0.02, 0.01, -0.02, 1.01).finished();
+  Eigen::Vector3d h{8.0, -5.0, 3.0};
+  double true_heading = 30.0 * kDeg;  // compass
+  double t = 10.0;
+  std::mt19937 rng{7};
+  double noise_uT = 0.05;
+  Eigen::Vector3d anomaly_uT = Eigen::Vector3d::Zero();  // ENU, added to the Earth's field
+
+  ModuleInput step(double turn_rad) {
+    std::normal_distribution<double> n(0.0, 1.0);
+    true_heading += turn_rad;
+    t += 1.0;
+    // ENU field: magnetic north is `declination` east of true north.
+    const double hz = ref.horizontal_uT, d = ref.declination_rad;
+    Eigen::Vector3d b_enu(hz * std::sin(d), hz * std::cos(d), -ref.total_uT * std::sin(ref.inclination_rad));
+    b_enu += anomaly_uT;
+    // Body x along the compass heading: yaw (ENU, counter-clockwise from east) = pi/2 - heading.
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(std::numbers::pi / 2 - true_heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    ModuleInput in;
+    in.t = t;
+    in.dt_s = 1.0;
+    in.pdr_heading_increment_rad = turn_rad;
+    in.has_mag = true;
+    in.mag_body_uT = G * (R.transpose() * b_enu) + h + noise_uT * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    return in;
+  }
+};
+
+MagnetometerHeadingModule make(const ModuleParams& p, std::vector<std::string>* log = nullptr) {
+  return MagnetometerHeadingModule(p, site(), [log](bool, const std::string& line) {
+    if (log) log->push_back(line);
+  });
+}
+
+}  // namespace
+
+TEST(MagTurnDetector, FindsTheLatestFullTurnAndRetriesHalfATurnLater) {
+  CalibrationTurnDetector det;  // 340 deg, 120 s, 12 points
+  int ready_at = -1;
+  for (int k = 0; k < 30 && ready_at < 0; ++k)
+    if (det.add(k, 22.5 * kDeg, Eigen::Vector3d(k, 0, 0))) ready_at = k;
+  // Headings 22.5, 45, ...: 340 deg between two readings first at k = 16 (382.5 against
+  // 22.5 at k = 0), and k = 0 is the latest start that far back: 17 points.
+  EXPECT_EQ(ready_at, 16);
+  EXPECT_EQ(det.turn().size(), 17u);
+  det.consume(false);  // rejected: k 8..16 stay, a turn from k = 8 (202.5) is complete at 562.5
+  int again = -1;
+  for (int k = 17; k < 40 && again < 0; ++k)
+    if (det.add(k, 22.5 * kDeg, Eigen::Vector3d(k, 0, 0))) again = k;
+  EXPECT_EQ(again, 24);
+  // Too slow: a full turn spread over 200 s never counts.
+  CalibrationTurnDetector slow;
+  for (int k = 0; k < 200; ++k) EXPECT_FALSE(slow.add(k, 1.8 * kDeg, Eigen::Vector3d(k, 0, 0)));
+}
+
+TEST(MagModule, CalibratesAtTheCircleThenGivesTrueHeading) {
+  std::vector<std::string> log;
+  auto m = make({}, &log);
+  Walker w;
+  EXPECT_FALSE(m.calibrated());
+  const auto before = m.on_footfall(w.step(0.0));
+  EXPECT_TRUE(before.calibrating);
+  EXPECT_FALSE(before.has_heading);  // uncalibrated readings do not steer by default
+  for (int k = 0; k < 17; ++k) m.on_footfall(w.step(22.5 * kDeg));  // the circle
+  ASSERT_TRUE(m.calibrated()) << (log.empty() ? "" : log.back());
+  EXPECT_EQ(m.statistics().calibrations_accepted, 1u);
+  double worst = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const auto out = m.on_footfall(w.step(k % 25 == 24 ? 90.0 * kDeg : 0.0));
+    ASSERT_TRUE(out.has_heading);
+    EXPECT_FALSE(out.disturbed) << k;
+    worst = std::max(worst, std::abs(wrap_pi(out.heading_rad - w.true_heading)));
+  }
+  std::printf("[ figures  ] module heading error after calibration: max %.3f deg\n", worst / kDeg);
+  EXPECT_LT(worst, 1.0 * kDeg);  // true north: the 11-deg declination is applied
+}
+
+TEST(MagModule, CalibrationFileCarriesOverToTheNextWalk) {
+  const std::string file = ::testing::TempDir() + "/pdrnav_mag_module_" + std::to_string(::getpid()) + ".yaml";
+  std::remove(file.c_str());
+  ModuleParams p;
+  p.calibration_file = file;
+  {
+    std::vector<std::string> log;
+    auto first = make(p, &log);
+    ASSERT_FALSE(log.empty());
+    EXPECT_NE(log.front().find("missing"), std::string::npos) << log.front();
+    Walker w;
+    for (int k = 0; k < 18; ++k) first.on_footfall(w.step(22.5 * kDeg));
+    ASSERT_TRUE(first.calibrated());
+  }
+  const LoadResult saved = load_calibration(file);
+  ASSERT_TRUE(saved.ok()) << saved.message;
+  EXPECT_FALSE(saved.value->origin.levelled_input);  // applied in the body frame
+  ASSERT_TRUE(saved.value->origin.site.has_value());
+  // The next walk heads off at once, without a circle, from its very first footfall.
+  auto next = make(p);
+  EXPECT_TRUE(next.calibrated());
+  Walker w;
+  w.true_heading = 200.0 * kDeg;
+  const auto out = next.on_footfall(w.step(0.0));
+  ASSERT_TRUE(out.has_heading);
+  EXPECT_LT(std::abs(wrap_pi(out.heading_rad - w.true_heading)), 1.0 * kDeg);
+  std::remove(file.c_str());
+}
+
+TEST(MagModule, CorruptCalibrationFileWarnsAndStartsUncalibrated) {
+  const std::string file = ::testing::TempDir() + "/pdrnav_mag_corrupt_" + std::to_string(::getpid()) + ".yaml";
+  { std::ofstream(file) << "format: pdrnav-magnetometer-calibration\nversion: 1\nhard_iron_uT: [1, 2\n"; }
+  ModuleParams p;
+  p.calibration_file = file;
+  std::vector<std::string> log;
+  auto m = make(p, &log);
+  EXPECT_FALSE(m.calibrated());
+  ASSERT_FALSE(log.empty());
+  EXPECT_NE(log.front().find(file), std::string::npos) << log.front();
+  std::remove(file.c_str());
+}
+
+TEST(MagModule, RelativeSeedIsIgnoredAbsoluteSeedIsKept) {
+  ModuleParams p;
+  auto cal = make(p);
+  Walker w;
+  for (int k = 0; k < 18; ++k) cal.on_footfall(w.step(22.5 * kDeg));
+  ASSERT_TRUE(cal.calibrated());
+  const MagnetometerCalibration c = *cal.calibration();
+  const std::string file = ::testing::TempDir() + "/pdrnav_mag_seed_" + std::to_string(::getpid()) + ".yaml";
+  save_calibration(file, {c, {}});
+  p.calibration_file = file;
+  // A relative host heading (the PDR's conventional 0) is no prior: the magnetometer wins.
+  auto rel = make(p);
+  rel.seed(0.0, std::pow(0.1 * kDeg, 2));
+  ModuleInput in = w.step(0.0);
+  in.fused_absolute = false;
+  auto out = rel.on_footfall(in);
+  ASSERT_TRUE(out.has_heading);
+  EXPECT_LT(std::abs(wrap_pi(out.heading_rad - w.true_heading)), 1.0 * kDeg);
+  // An absolute one is the handover: a confident seed 2 deg off is kept, and then blended.
+  auto abs_seed = make(p);
+  abs_seed.seed(w.true_heading + 2.0 * kDeg, std::pow(0.2 * kDeg, 2));
+  in = w.step(0.0);
+  out = abs_seed.on_footfall(in);
+  EXPECT_GT(wrap_pi(out.heading_rad - w.true_heading), 1.0 * kDeg);
+  std::remove(file.c_str());
+}
+
+TEST(MagModule, DisturbanceKeepsTheFilterOnTheGyros) {
+  auto m = make({});
+  Walker w;
+  for (int k = 0; k < 18; ++k) m.on_footfall(w.step(22.5 * kDeg));
+  for (int k = 0; k < 20; ++k) m.on_footfall(w.step(0.0));
+  ASSERT_TRUE(m.calibrated());
+  // A car beside the path: 12 uT east for 5 footfalls would swing the compass ~25 deg.
+  w.anomaly_uT = Eigen::Vector3d(12.0, 0.0, 0.0);
+  std::size_t flagged = 0;
+  double worst = 0.0;
+  for (int k = 0; k < 5; ++k) {
+    const auto out = m.on_footfall(w.step(0.0));
+    flagged += out.disturbed;
+    worst = std::max(worst, std::abs(wrap_pi(out.heading_rad - w.true_heading)));
+  }
+  EXPECT_EQ(flagged, 5u);
+  EXPECT_LT(worst, 0.5 * kDeg);
+  w.anomaly_uT.setZero();
+  m.on_footfall(w.step(0.0));  // held
+  EXPECT_FALSE(m.on_footfall(w.step(0.0)).disturbed);
+}
