@@ -12,6 +12,8 @@
 #include "pdrnav/io/imu_csv_writer.hpp"
 #include "pdrnav/io/imu_log_reader.hpp"
 #include "pdrnav/pipeline/run_job.hpp"
+#include "pdrnav/sim/simulation_writer.hpp"
+#include "pdrnav/sim/walk_simulator.hpp"
 
 namespace {
 
@@ -113,6 +115,47 @@ void BM_HeadingHostTwoPluginsPerFootfall(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_HeadingHostTwoPluginsPerFootfall);
+
+// The magnetometer module's share of the per-sample cost (issue 5: at most 10 %): the whole
+// pipeline on the simulated 56-min trail (667,916 samples with magnetometer), PDR-only and
+// with the magnetometer plugin (site known, a calibration at the circle, every footfall
+// levelled, checked and filtered). Compare the two samples_per_s counters.
+const std::string& trail_dir() {
+  static const std::string dir = [] {
+    const std::string d = (std::filesystem::temp_directory_path() / "pdrnav-bench-trail").string();
+    sim::WalkSimulator sim(sim::Scenario::load(std::string(PDRNAV_CONFIG_DIR) + "/scenarios/trail.yaml"));
+    sim::SimulationWriter::run(sim, d, {});
+    return d;
+  }();
+  return dir;
+}
+
+void run_trail(benchmark::State& state, const std::string& config, bool site) {
+  // The config runs from the scratch folder, so its calibration file lands there.
+  const std::string local = trail_dir() + "/" + config;
+  std::filesystem::copy_file(std::string(PDRNAV_CONFIG_DIR) + "/" + config, local,
+                             std::filesystem::copy_options::overwrite_existing);
+  const std::string calibration = trail_dir() + "/mag-calibration.yaml";
+  RunRequest req;
+  req.config = load_run_config(local);
+  if (site) req.config.site = geo::parse_site("32.9645,-116.5785,1500,2025-10-01");
+  req.input = trail_dir() + "/imu.csv";
+  req.output = trail_dir() + "/track.csv";
+  req.warn = [](const std::string&) {};
+  std::uint64_t samples = 0;
+  for (auto _ : state) {
+    std::filesystem::remove(calibration);  // each run calibrates at the circle
+    const RunSummary s = run_pipeline(req);
+    samples = s.samples;
+    benchmark::DoNotOptimize(s.footfalls);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(samples));
+  state.counters["samples_per_s"] = benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsIterationInvariantRate);
+}
+void BM_RunPipelineTrailPdrOnly(benchmark::State& state) { run_trail(state, "pdr-only.yaml", false); }
+void BM_RunPipelineTrailMagnetometer(benchmark::State& state) { run_trail(state, "outdoor-trail.yaml", true); }
+BENCHMARK(BM_RunPipelineTrailPdrOnly)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_RunPipelineTrailMagnetometer)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 
