@@ -28,6 +28,7 @@ aiding:
           max_residual_rms_uT: 1.0
           max_outlier_fraction: 0.35
           max_radius_deviation_fraction: 0.15   # against IGRF's horizontal field
+          turn_deg: 340               # net PDR turn that counts as a full circle (the gates check coverage)
           max_turn_duration_s: 120
         disturbance:
           field_threshold_pct: 4      # |F - F_ref| / F_ref
@@ -39,4 +40,5 @@ aiding:
         filter:
           mag_heading_sigma_deg: 1.5  # R of Eq. 20
           heading_process_noise_deg2_s: 4.9e-3   # gyro ARW^2 (nIMU 4.2 deg/sqrt(h))
-          bias_prior_sigma_deg_s: 0.022
+          bias_prior_sigma_deg_s: 0.022          # nIMU bias drift 80 deg/h
+          bias_random_walk_deg_s_sqrt_s: 1.0e-4

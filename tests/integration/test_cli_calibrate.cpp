@@ -94,9 +94,9 @@ TEST_F(CliCalibrate, CircleMatchesTheSimulatorsTruth) {
   const mag::LoadResult file = mag::load_calibration(path("mag.yaml"));
   ASSERT_TRUE(file.ok()) << file.message;
   const mag::MagnetometerCalibration& c = file.value->calibration;
-  EXPECT_TRUE(file.value->origin.levelled_input);
+  EXPECT_FALSE(file.value->origin.levelled_input);  // fitted and applied in the body frame
 
-  // Truth: m = A S b + h. On a level turn the levelled field traces the ellipse
+  // Truth: m = A S b + h. On a level turn the body-frame field traces the ellipse
   // centre (A S e_up B_up + h)_xy with shape (A S)_xy H, seen through the fit's plane rotation P.
   const auto a = numbers_after(meta, "misalignment", 9), s = numbers_after(meta, "soft_iron", 9);
   const auto h = numbers_after(meta, "hard_iron_uT", 3), enu = numbers_after(meta, "enu_uT", 3);
@@ -117,12 +117,12 @@ TEST_F(CliCalibrate, CircleMatchesTheSimulatorsTruth) {
               "|Q^T Q - I| %.4f\n",
               c.hard_iron_uT.x(), c.hard_iron_uT.y(), centre.x(), centre.y(), centre_error, c.stats.axis_ratio, sv(0) / sv(1),
               c.field_radius_uT, H * std::sqrt(K2.determinant()), orthogonality);
-  // Levelling with each stance's accelerometer tilt also turns the hard iron (31 uT) by that
-  // tilt, which no fixed frame undoes (0.35 uT here).
-  EXPECT_LT(centre_error, 1.0);
+  // Issue 5's targets: hard iron within 0.5 uT, soft iron within 1 %. (Fitted after levelling,
+  // as before, the stance tilts turned the 31-uT hard iron by up to 0.35 uT.)
+  EXPECT_LT(centre_error, 0.5);
   EXPECT_NEAR(c.stats.axis_ratio, sv(0) / sv(1), 0.01);
   EXPECT_NEAR(c.field_radius_uT, H * std::sqrt(K2.determinant()), 0.3);
-  EXPECT_LT(orthogonality, 0.02);
+  EXPECT_LT(orthogonality, 0.01);
 
   // Calibrated magnetic heading + declination vs the true heading at each circle footfall.
   std::vector<double> truth_t, truth_heading;
@@ -155,8 +155,11 @@ TEST_F(CliCalibrate, CircleMatchesTheSimulatorsTruth) {
   ASSERT_GE(n, 12);
   const double mean = sum / n, rms = std::sqrt(sum2 / n), spread = std::sqrt(std::max(0.0, sum2 / n - mean * mean));
   std::printf("heading error at %d circle footfalls: mean %.2f deg, RMS %.2f deg, RMS about the mean %.2f deg\n", n, mean, rms, spread);
-  EXPECT_LT(rms, 1.5);     // the mean is the magnetometer's yaw misalignment, unobservable
-  EXPECT_LT(spread, 0.5);
+  // Issue 5: <= 1 deg RMS. The mean is the magnetometer's yaw misalignment (unobservable);
+  // the spread is mostly the circle's pivot turns inside the stances, which the stance mean
+  // averages while the truth is the stance's end.
+  EXPECT_LT(rms, 1.0);
+  EXPECT_LT(spread, 0.7);
 
   const std::string svg = slurp(path("mag.svg"));
   EXPECT_EQ(svg.rfind("<svg", 0), 0u) << svg.substr(0, 80);

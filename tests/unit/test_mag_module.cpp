@@ -15,6 +15,7 @@
 
 #include <Eigen/Geometry>
 
+#include "pdrnav/config/config_node.hpp"
 #include "pdrnav/magnetometer/calibration_store.hpp"
 #include "pdrnav/magnetometer/calibration_turn_detector.hpp"
 #include "pdrnav/magnetometer/magnetometer_heading_module.hpp"
@@ -206,4 +207,31 @@ TEST(MagModule, DisturbanceKeepsTheFilterOnTheGyros) {
   w.anomaly_uT.setZero();
   m.on_footfall(w.step(0.0));  // held
   EXPECT_FALSE(m.on_footfall(w.step(0.0)).disturbed);
+}
+
+// config/outdoor-trail.yaml spells out the module's tuning for people to read and change:
+// it must say what the code does by default, so the document cannot drift from the code.
+TEST(MagModule, OutdoorTrailConfigStatesTheDefaults) {
+  const auto root = pdrnav::ConfigNode::load_file(std::string(PDRNAV_CONFIG_DIR) + "/outdoor-trail.yaml");
+  const auto params = root.child("aiding").child("instances").child("mag").child("params");
+  const ModuleParams d;
+  const auto cal = params.child("calibration"), dist = params.child("disturbance"), filt = params.child("filter");
+  EXPECT_EQ(params.boolean("background_calibration", !d.background_calibration), d.background_calibration);
+  EXPECT_EQ(static_cast<std::size_t>(cal.number("min_points", 0)), d.gates.min_points);
+  EXPECT_DOUBLE_EQ(cal.number("max_azimuth_gap_deg", 0), d.gates.max_azimuth_gap_deg);
+  EXPECT_DOUBLE_EQ(cal.number("max_residual_rms_uT", 0), d.gates.max_residual_rms_uT);
+  EXPECT_DOUBLE_EQ(cal.number("max_outlier_fraction", 0), d.gates.max_outlier_fraction);
+  EXPECT_DOUBLE_EQ(cal.number("max_radius_deviation_fraction", 0), d.gates.max_radius_deviation_fraction);
+  EXPECT_DOUBLE_EQ(cal.number("max_turn_duration_s", 0), d.turn.max_duration_s);
+  EXPECT_DOUBLE_EQ(cal.number("turn_deg", 0), d.turn.turn_deg);
+  EXPECT_DOUBLE_EQ(dist.number("field_threshold_pct", 0) / 100.0, d.disturbance.field_strength_threshold_fraction);
+  EXPECT_DOUBLE_EQ(dist.number("dip_threshold_deg", 0), d.disturbance.dip_threshold_deg);
+  EXPECT_DOUBLE_EQ(dist.number("turn_rate_threshold_deg_s", 0), d.disturbance.turn_rate_threshold_deg_s);
+  EXPECT_EQ(static_cast<std::uint32_t>(dist.number("hold_measurements", 0)), d.disturbance.hold_measurements);
+  EXPECT_DOUBLE_EQ(dist.number("heading_consistency_deg", 0), d.disturbance.heading_consistency_deg);
+  EXPECT_EQ(static_cast<std::uint32_t>(dist.number("relock_measurements", 0)), d.disturbance.relock_measurements);
+  EXPECT_DOUBLE_EQ(filt.number("mag_heading_sigma_deg", 0), d.filter.mag_heading_sigma_deg);
+  EXPECT_DOUBLE_EQ(filt.number("heading_process_noise_deg2_s", 0), d.filter.heading_process_noise_deg2_s);
+  EXPECT_DOUBLE_EQ(filt.number("bias_prior_sigma_deg_s", 0), d.filter.bias_prior_sigma_deg_s);
+  EXPECT_DOUBLE_EQ(filt.number("bias_random_walk_deg_s_sqrt_s", 0), d.filter.bias_random_walk_deg_s_sqrt_s);
 }

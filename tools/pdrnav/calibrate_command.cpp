@@ -1,6 +1,8 @@
 // pdrnav calibrate: offline magnetometer calibration (paper section 3) from a log's footfalls.
-// The PDR core gives each footfall's stance-mean field and accelerometer tilt; the points are
-// levelled with that tilt, fitted, gated, and the calibration is written only if accepted.
+// The PDR core gives each footfall's stance-mean field and accelerometer tilt; the body-frame
+// points are fitted (as the magnetometer module does in the background: the correction is
+// applied before levelling, where hard and soft iron live), gated, and the calibration is
+// written only if accepted.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -43,7 +45,8 @@ struct CalibrateOptions {
 
 struct Point {
   double t = 0.0;
-  Eigen::Vector3d level = Eigen::Vector3d::Zero();  // tilt-compensated field, uT
+  Eigen::Vector3d body = Eigen::Vector3d::Zero();  // stance-mean field, body frame, uT
+  mag::Tilt tilt;                                  // accelerometer roll/pitch
 };
 
 std::vector<Point> collect(const CalibrateOptions& o, const SensorProfile& profile, const RunConfig& config) {
@@ -56,7 +59,7 @@ std::vector<Point> collect(const CalibrateOptions& o, const SensorProfile& profi
   auto take = [&](const Footfall& f) {
     ++footfalls;
     if (f.has_mag && f.t >= o.from && f.t <= o.to)
-      points.push_back({f.t, mag::level(f.mean_mag, {f.accel_roll_rad, f.accel_pitch_rad})});
+      points.push_back({f.t, f.mean_mag, {f.accel_roll_rad, f.accel_pitch_rad}});
   };
   ImuSample s;
   while (reader.next(s)) {
@@ -168,7 +171,7 @@ void write_plot(const std::string& path, const std::vector<Eigen::Vector2d>& raw
   add("<text x=\"%g\" y=\"%g\">1.0</text><text x=\"%g\" y=\"%g\">0.0</text>\n", LX + 24, Y0 + 32, LX + 24, Y0 + 167);
   double ly = Y0 + 200;
   add("<circle cx=\"%g\" cy=\"%g\" r=\"5\" fill=\"none\" stroke=\"%s\" stroke-width=\"2\"/><circle cx=\"%g\" cy=\"%g\" "
-      "r=\"1.8\" fill=\"#2b5fd9\"/><text x=\"%g\" y=\"%g\">raw (levelled)</text>\n",
+      "r=\"1.8\" fill=\"#2b5fd9\"/><text x=\"%g\" y=\"%g\">raw</text>\n",
       LX + 9, ly, weight_colour(1).c_str(), LX + 9, ly, LX + 24, ly + 4);
   ly += 22;
   add("<circle cx=\"%g\" cy=\"%g\" r=\"2.5\" fill=\"#444\"/><text x=\"%g\" y=\"%g\">corrected</text>\n", LX + 9, ly, LX + 24, ly + 4);
@@ -274,7 +277,7 @@ void add_calibrate_command(CLI::App& app) {
     Outcome x;
     x.points = collect(*opt, profile, config);
     std::vector<Eigen::Vector3d> m;
-    for (const auto& p : x.points) m.push_back(p.level);
+    for (const auto& p : x.points) m.push_back(p.body);
     try {
       x.result = mag::MagnetometerCalibrator().calibrate(m);
     } catch (const std::exception& e) {
@@ -285,7 +288,7 @@ void add_calibrate_command(CLI::App& app) {
     gates.max_azimuth_gap_deg = opt->max_gap_deg;
     x.verdict = mag::check_calibration(x.result.calibration, gates);
     // The points are level already: heading from the corrected field with zero tilt.
-    for (const auto& p : m) x.heading_deg.push_back(mag::heading_rad(x.result.calibration.apply(p), {}) / kDeg);
+    for (const auto& p : x.points) x.heading_deg.push_back(mag::heading_rad(x.result.calibration.apply(p.body), p.tilt) / kDeg);
     if (!opt->plot.empty()) {
       std::vector<Eigen::Vector2d> raw;
       for (const auto& p : m) raw.push_back((x.result.plane.rotation * p).head<2>());
@@ -293,7 +296,7 @@ void add_calibrate_command(CLI::App& app) {
     }
     if (x.verdict.accepted()) {
       mag::StoredCalibration stored{x.result.calibration, {}};
-      stored.origin = {x.points.front().t, x.points.back().t, opt->input, std::nullopt, true};
+      stored.origin = {x.points.front().t, x.points.back().t, opt->input, std::nullopt, false};
       mag::save_calibration(opt->output, stored);
     }
     (opt->json ? print_json : print_summary)(stdout, *opt, x);
