@@ -54,8 +54,19 @@ pdr:
     initial_accel_bias_sigma_mps2: 0.05  # initial accelerometer bias uncertainty, m/s^2
     initial_gyro_bias_sigma_deg_s: 0.05  # initial gyro bias uncertainty after alignment, deg/s
 
+# Where and when (optional): the site's IGRF-14 field is offered to every heading aid
+# (declination for true headings; field strength and dip as the disturbance reference).
+# `pdrnav run --site LAT,LON,ALT_M,DATE` overrides it. Commented out: no site by default.
+#
+# site:
+#   lat_deg: 32.9645             # WGS84 latitude, deg (required in a site)
+#   lon_deg: -116.5785           # longitude, deg east (required)
+#   alt_m: 1500                  # height above the ellipsoid, m (default 0)
+#   date: 2025-10-01             # YYYY-MM-DD (required)
+
 # Heading aiding (plugins). Commented out here so this file stays a PDR-only config; see
-# config/examples/context-switch.yaml for a working one and docs/plugin-guide.md.
+# config/outdoor-trail.yaml (the magnetometer module, every param in docs/magnetometer.md) and
+# config/examples/context-switch.yaml for working ones, and docs/plugin-guide.md.
 #
 # aiding:
 #   plugin_path: [plugins/lib]   # extra plugin folders (relative to this file), searched before
