@@ -255,14 +255,27 @@ TEST(MagDisturbance, InvalidInputIsFlagged) {
   EXPECT_EQ(det.statistics().invalid_inputs, 1u);
 }
 
+namespace {
+// A clean reading (reference strength and dip, 1 s after the last) of `mag_deg`, with the
+// filter's gyro-propagated heading `predicted_deg` +- `sigma_deg`.
+DisturbanceInput against_prediction(double mag_deg, double predicted_deg, double sigma_deg) {
+  DisturbanceInput in{kF, kDip, mag_deg * kDeg, 0.0, 1.0};
+  in.predicted_heading_rad = predicted_deg * kDeg;
+  in.predicted_variance_rad2 = std::pow(sigma_deg * kDeg, 2);
+  return in;
+}
+DisturbanceDetector with_igrf_reference() {
+  DisturbanceDetector det;
+  det.set_reference(kF, kDip);
+  return det;
+}
+}  // namespace
+
 // A sideways bend of the field (a steel rail beside the walkway): strength and dip stay, the
 // rate of turn changes slowly, only the gyro-propagated heading tells.
 TEST(MagDisturbance, HeadingConsistencyFlagsASlowSidewaysBend) {
-  DisturbanceDetector det;
-  det.set_reference(kF, kDip);
-  DisturbanceInput in{kF, kDip, 90.0 * kDeg, 0.0, 1.0};
-  in.predicted_heading_rad = 90.0 * kDeg;
-  in.predicted_variance_rad2 = std::pow(0.5 * kDeg, 2);
+  DisturbanceDetector det = with_igrf_reference();
+  DisturbanceInput in = against_prediction(90.0, 90.0, 0.5);
   EXPECT_FALSE(det.update(in).disturbed);
   // 0.8 deg more per footfall: 0.8 deg/s never fires the rate criterion; past 3 deg this does.
   int first_flag = -1;
@@ -282,11 +295,8 @@ TEST(MagDisturbance, HeadingConsistencyFlagsASlowSidewaysBend) {
 // After a long disturbance the prediction itself has drifted: a clean field steadily 30 deg
 // off it is believed again after relock_measurements readings, not flagged forever.
 TEST(MagDisturbance, SteadyOffsetToADriftedPredictionRelocks) {
-  DisturbanceDetector det;
-  det.set_reference(kF, kDip);
-  DisturbanceInput in{kF, kDip, 120.0 * kDeg, 0.0, 1.0};
-  in.predicted_heading_rad = 90.0 * kDeg;
-  in.predicted_variance_rad2 = std::pow(1.0 * kDeg, 2);
+  DisturbanceDetector det = with_igrf_reference();
+  DisturbanceInput in = against_prediction(120.0, 90.0, 1.0);
   const auto n = det.params().relock_measurements;
   for (std::uint32_t k = 1; k < n; ++k) EXPECT_TRUE(det.update(in).heading) << k;
   const auto r = det.update(in);
@@ -294,8 +304,7 @@ TEST(MagDisturbance, SteadyOffsetToADriftedPredictionRelocks) {
   EXPECT_FALSE(r.disturbed);
   EXPECT_EQ(det.statistics().relocks, 1u);
   // An offset that keeps moving (a varying disturbance) never relocks.
-  DisturbanceDetector moving;
-  moving.set_reference(kF, kDip);
+  DisturbanceDetector moving = with_igrf_reference();
   for (std::uint32_t k = 0; k < 3 * n; ++k) {
     in.mag_heading_rad = (120.0 + (k % 2 ? 4.0 : -4.0)) * kDeg;
     EXPECT_FALSE(moving.update(in).relock);
