@@ -206,6 +206,9 @@ ModuleOutput MagnetometerHeadingModule::on_footfall(const ModuleInput& in) {
   out.values.emplace_back("innovation_deg", filter_.last_innovation_rad() / kDeg);
   out.values.emplace_back("bias_deg_h", filter_.bias_rad_s() / kDeg * 3600.0);
   out.values.emplace_back("calibrations", static_cast<double>(stats_.calibrations_accepted));
+  out.values.emplace_back("flagged_pct", stats_.measurements ? 100.0 * static_cast<double>(stats_.flagged) /
+                                                                   static_cast<double>(stats_.measurements)
+                                                             : 0.0);
 
   if (filter_.seeded()) {
     out.has_heading = true;
@@ -225,6 +228,24 @@ ModuleOutput MagnetometerHeadingModule::on_footfall(const ModuleInput& in) {
     out.status = "no magnetometer reading";
   }
   return out;
+}
+
+std::string MagnetometerHeadingModule::summary() const {
+  const auto& s = stats_;
+  const auto& d = detector_.statistics();
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "%llu readings, %llu flagged (%.1f %%: field %llu, dip %llu, rate %llu, heading %llu, held %llu, no "
+                "reference %llu), %llu filter updates, %llu relocks; calibrations %llu of %llu attempts accepted",
+                static_cast<unsigned long long>(s.measurements), static_cast<unsigned long long>(s.flagged),
+                s.measurements ? 100.0 * static_cast<double>(s.flagged) / static_cast<double>(s.measurements) : 0.0,
+                static_cast<unsigned long long>(d.field_strength_triggers), static_cast<unsigned long long>(d.dip_triggers),
+                static_cast<unsigned long long>(d.turn_rate_triggers), static_cast<unsigned long long>(d.heading_triggers),
+                static_cast<unsigned long long>(d.held), static_cast<unsigned long long>(d.no_reference),
+                static_cast<unsigned long long>(s.updates), static_cast<unsigned long long>(d.relocks),
+                static_cast<unsigned long long>(s.calibrations_accepted),
+                static_cast<unsigned long long>(s.calibration_attempts));
+  return buf;
 }
 
 }  // namespace pdrnav::magnetometer

@@ -107,6 +107,13 @@ class MagnetometerPlugin final : public pdrnav::sdk::HeadingAidPlugin {
           warning ? host.warn(line) : host.info(line);
         }) {}
 
+  ~MagnetometerPlugin() override {
+    try {
+      host().info(module_.summary());
+    } catch (...) {
+    }
+  }
+
   void seed(double heading_rad, double variance_rad2) override { module_.seed(heading_rad, variance_rad2); }
 
   pdrnav::sdk::HeadingOutput on_footfall(const pdrnav_footfall& f, pdrnav::sdk::SampleRange) override {

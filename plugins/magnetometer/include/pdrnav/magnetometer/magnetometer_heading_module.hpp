@@ -106,6 +106,8 @@ class MagnetometerHeadingModule {
   bool calibrated() const { return calibration_.has_value(); }
   const std::optional<MagnetometerCalibration>& calibration() const { return calibration_; }
   const ModuleStatistics& statistics() const { return stats_; }
+  // One line of flag and calibration statistics for the end of a run.
+  std::string summary() const;
   const DisturbanceDetector& detector() const { return detector_; }
   const HeadingKalmanFilter& filter() const { return filter_; }
   double declination_rad() const { return declination_rad_; }
