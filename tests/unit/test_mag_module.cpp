@@ -235,3 +235,33 @@ TEST(MagModule, OutdoorTrailConfigStatesTheDefaults) {
   EXPECT_DOUBLE_EQ(filt.number("bias_prior_sigma_deg_s", 0), d.filter.bias_prior_sigma_deg_s);
   EXPECT_DOUBLE_EQ(filt.number("bias_random_walk_deg_s_sqrt_s", 0), d.filter.bias_random_walk_deg_s_sqrt_s);
 }
+
+// A stop after a disturbed stretch: the PDR filter's rest correction removes the drift it
+// gathered since the start; the module takes the share of it that accrued since its last
+// magnetometer reading (the rest the magnetometer had already held off).
+TEST(MagModule, RestCorrectionIsSharedByTimeSinceTheLastReading) {
+  auto m = make({});
+  Walker w;
+  const double drift = 0.1 * kDeg;  // the PDR heading gains this per 1-s footfall
+  double pdr_error = 0.0;
+  auto step = [&](double turn) {
+    ModuleInput in = w.step(turn);
+    in.pdr_heading_increment_rad += drift;
+    pdr_error += drift;
+    return in;
+  };
+  for (int k = 0; k < 18; ++k) m.on_footfall(step(22.5 * kDeg));
+  for (int k = 0; k < 42; ++k) m.on_footfall(step(0.0));  // 60 s of readings
+  ASSERT_TRUE(m.calibrated());
+  w.anomaly_uT = Eigen::Vector3d(0.0, 0.0, 15.0);  // 40 s beside steel: the gyros alone
+  for (int k = 0; k < 40; ++k) EXPECT_TRUE(m.on_footfall(step(0.0)).disturbed);
+  ModuleInput stop = step(0.0);
+  // The PDR's rest correction takes out all of its drift since the start (t = 10).
+  stop.rest_heading_correction_rad = -pdr_error;
+  const auto out = m.on_footfall(stop);
+  EXPECT_TRUE(out.disturbed);
+  // Without the share the filter would be ~4 deg off (40 s x 0.1 deg/s, less what its bias
+  // estimate caught); with it, within the bias estimate's own error.
+  std::printf("[ figures  ] heading error after the stop: %.2f deg\n", wrap_pi(out.heading_rad - w.true_heading) / kDeg);
+  EXPECT_LT(std::abs(wrap_pi(out.heading_rad - w.true_heading)), 1.0 * kDeg);
+}

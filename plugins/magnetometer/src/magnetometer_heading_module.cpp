@@ -1,5 +1,6 @@
 #include "pdrnav/magnetometer/magnetometer_heading_module.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -139,7 +140,21 @@ ModuleOutput MagnetometerHeadingModule::on_footfall(const ModuleInput& in) {
     }
     pending_seed_.reset();
   }
-  if (filter_.seeded()) filter_.predict(in.pdr_heading_increment_rad, in.dt_s);
+  if (std::isnan(last_rest_t_)) last_rest_t_ = in.t;
+  double increment = in.pdr_heading_increment_rad;
+  if (in.rest_heading_correction_rad != 0.0) {
+    // The PDR filter just removed the drift it had gathered since its last rest: a mean drift
+    // rate of -correction / span (its own model: a steady bias error over the interval). This
+    // filter has run on the gyros alone only since its last reading, subtracting its bias
+    // estimate meanwhile; its error is (rate - bias) * own, and that is what comes out.
+    const double span = in.t - last_rest_t_;
+    const double own = std::clamp(std::isnan(last_update_t_) ? span : in.t - std::max(last_update_t_, last_rest_t_), 0.0,
+                                  std::max(span, 0.0));
+    if (span > 0.0 && filter_.seeded())
+      increment += own / span * in.rest_heading_correction_rad + filter_.bias_rad_s() * own;
+    last_rest_t_ = in.t;
+  }
+  if (filter_.seeded()) filter_.predict(increment, in.dt_s);
 
   const bool finite = in.has_mag && in.mag_body_uT.allFinite() && std::isfinite(in.tilt.roll_rad) &&
                       std::isfinite(in.tilt.pitch_rad);
@@ -185,9 +200,11 @@ ModuleOutput MagnetometerHeadingModule::on_footfall(const ModuleInput& in) {
       const double r = p_.filter.mag_heading_sigma_deg * kDeg;
       filter_.seed(mag_heading, r * r);
       ++stats_.updates;
+      last_update_t_ = in.t;
     } else if (!d.disturbed && steer) {
       const UpdateOutcome u = filter_.update(mag_heading);
       out.rejected = u == UpdateOutcome::rejected;
+      if (!out.rejected && u != UpdateOutcome::invalid) last_update_t_ = in.t;
       stats_.updates += u == UpdateOutcome::applied || u == UpdateOutcome::forced || u == UpdateOutcome::seeded;
     }
     out.values = {{"mag_heading_deg", mag_heading / kDeg},

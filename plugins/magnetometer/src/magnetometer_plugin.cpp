@@ -121,6 +121,7 @@ class MagnetometerPlugin final : public pdrnav::sdk::HeadingAidPlugin {
     in.t = f.t;
     in.dt_s = f.dt_since_last;
     in.pdr_heading_increment_rad = pdrnav::sdk::motion_heading_increment(f);
+    in.rest_heading_correction_rad = f.heading_increment_rad - in.pdr_heading_increment_rad;
     in.has_mag = f.has_mag != 0;
     in.mag_body_uT = Eigen::Vector3d(f.mean_mag[0], f.mean_mag[1], f.mean_mag[2]);
     in.tilt = {f.accel_roll_rad, f.accel_pitch_rad};

@@ -8,6 +8,7 @@
 //   -> the absolute heading and its variance for the host's fusion.
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -63,7 +64,10 @@ struct ModuleParams {
 struct ModuleInput {
   double t = 0.0;
   double dt_s = 0.0;                   // since the previous footfall
-  double pdr_heading_increment_rad = 0.0;
+  double pdr_heading_increment_rad = 0.0;  // of the motion (without the rest correction below)
+  // What the PDR filter corrected while the walker stood (Footfall::rest_*): its own drift
+  // since its previous rest, clockwise.
+  double rest_heading_correction_rad = 0.0;
   bool has_mag = false;
   Eigen::Vector3d mag_body_uT = Eigen::Vector3d::Zero();  // stance mean, body FLU
   Tilt tilt;                           // accelerometer roll/pitch at the footfall
@@ -131,6 +135,8 @@ class MagnetometerHeadingModule {
   HeadingKalmanFilter filter_;
   std::optional<std::pair<double, double>> pending_seed_;
   bool calibrated_now_ = false;
+  double last_update_t_ = std::numeric_limits<double>::quiet_NaN();  // last reading the filter took
+  double last_rest_t_ = std::numeric_limits<double>::quiet_NaN();    // the PDR's last rest (or start)
   ModuleStatistics stats_;
 };
 
