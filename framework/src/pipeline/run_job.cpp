@@ -81,7 +81,8 @@ RunSummary run_pipeline(const RunRequest& request) {
   std::unique_ptr<TrackCsvWriter> writer;
   if (!request.output.empty()) writer = std::make_unique<TrackCsvWriter>(request.output);
   std::unique_ptr<AidLogWriter> aid_log;
-  if (fusion && !request.aid_log.empty()) aid_log = std::make_unique<AidLogWriter>(request.aid_log);
+  // Asked for, it is written even without aids (then the header alone says there were none).
+  if (!request.aid_log.empty()) aid_log = std::make_unique<AidLogWriter>(request.aid_log);
 
   std::vector<ImuSample> stride;  // raw samples since the previous footfall, for the aids
   if (fusion) stride.reserve(4096);
