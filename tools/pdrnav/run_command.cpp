@@ -41,6 +41,10 @@ void print_summary(std::FILE* out, const RunRequest& req, const RunSummary& s) {
                  names.empty() ? "no instances" : names.c_str(), static_cast<unsigned long long>(s.context_switches),
                  static_cast<unsigned long long>(s.aided_footfalls));
   }
+  for (const auto& a : s.aid_summaries)
+    std::fprintf(out, "aid %-6s %llu of %llu footfalls with a heading, %llu flagged disturbed; last: %s\n", a.instance.c_str(),
+                 static_cast<unsigned long long>(a.spoke), static_cast<unsigned long long>(a.footfalls),
+                 static_cast<unsigned long long>(a.disturbed), a.last_status.c_str());
   if (s.pdr.saturated_samples)
     std::fprintf(out, "warning    %llu samples with the gyro at its range limit\n",
                 static_cast<unsigned long long>(s.pdr.saturated_samples));
@@ -79,6 +83,16 @@ void print_json(std::FILE* out, const RunRequest& req, const RunSummary& s) {
   for (const auto& a : s.aids) w.value(a);
   w.end_array();
   w.field("context_switches", s.context_switches).field("aided_footfalls", s.aided_footfalls);
+  w.key("aid_summaries").begin_array();
+  for (const auto& a : s.aid_summaries)
+    w.begin_object()
+        .field("instance", a.instance)
+        .field("footfalls", a.footfalls)
+        .field("spoke", a.spoke)
+        .field("disturbed", a.disturbed)
+        .field("last_status", a.last_status)
+        .end_object();
+  w.end_array();
   w.field("track", req.output).end_object();
   std::fprintf(out, "%s\n", w.str().c_str());
 }

@@ -12,6 +12,7 @@
 #include "pdrnav/common/error.hpp"
 #include "pdrnav/io/aid_log_writer.hpp"
 #include "pdrnav/io/track_csv_writer.hpp"
+#include "pdrnav/sdk/plugin_abi.h"
 #include "pdrnav/track/track_builder.hpp"
 
 namespace pdrnav {
@@ -53,7 +54,10 @@ std::unique_ptr<HeadingFusion> make_heading_fusion(const RunRequest& request, Ru
     c.aiding->reject_unknown_keys();
     for (const auto& w : warnings) warn(w);
   }
-  for (const auto& a : aids) summary.aids.push_back(a->instance_name());
+  for (const auto& a : aids) {
+    summary.aids.push_back(a->instance_name());
+    summary.aid_summaries.push_back({a->instance_name(), 0, 0, 0, ""});
+  }
   ContextManager contexts(c.contexts);
   auto fusion = std::make_unique<HeadingFusion>(std::move(aids), std::move(contexts));
   return fusion;
@@ -97,6 +101,14 @@ RunSummary run_pipeline(const RunRequest& request) {
       summary.aided_footfalls += h.source != "pdr";
       p = &track.add(f, h.correction_rad, h.variance_rad2, h.source, h.context, h.absolute);
       stride.erase(stride.begin(), cut);
+      for (std::size_t i = 0; i < fusion->aids().size(); ++i) {
+        const HeadingOutput& o = fusion->last_outputs()[i];
+        AidSummary& a = summary.aid_summaries[i];
+        ++a.footfalls;
+        a.spoke += o.kind != HeadingOutput::Kind::none;
+        a.disturbed += (o.flags & PDRNAV_FLAG_DISTURBED) != 0;
+        if (!o.status.empty()) a.last_status = o.status;
+      }
       if (aid_log) {
         const auto& active = fusion->contexts().active_instances();
         for (std::size_t i = 0; i < fusion->aids().size(); ++i) {

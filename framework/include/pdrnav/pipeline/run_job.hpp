@@ -28,6 +28,15 @@ struct RunRequest {
   bool verbose = false;
 };
 
+// What one heading-aiding instance said over the run.
+struct AidSummary {
+  std::string instance;
+  std::uint64_t footfalls = 0;   // footfalls it saw (active or not)
+  std::uint64_t spoke = 0;       // with a heading or a correction
+  std::uint64_t disturbed = 0;   // with PDRNAV_FLAG_DISTURBED
+  std::string last_status;
+};
+
 struct RunSummary {
   std::uint64_t samples = 0;        // rows read from the log
   std::uint64_t rows_skipped = 0;   // bad rows skipped (skip_bad_rows)
@@ -44,6 +53,7 @@ struct RunSummary {
   std::uint64_t aided_footfalls = 0;     // footfalls whose heading an aid set
   std::uint64_t samples_not_passed = 0;  // samples beyond the per-stride buffer for aids
   std::vector<std::string> aids;         // loaded instance names
+  std::vector<AidSummary> aid_summaries; // in the order of aids
 };
 
 // Runs the whole pipeline. Errors in the input throw InputError after the track rows written
