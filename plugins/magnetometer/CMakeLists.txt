@@ -21,7 +21,7 @@ add_library(pdrnav_magnetometer STATIC
   src/magnetometer_heading_module.cpp)
 add_library(pdrnav::magnetometer ALIAS pdrnav_magnetometer)
 target_include_directories(pdrnav_magnetometer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pdrnav_magnetometer PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres yaml-cpp ZLIB::ZLIB)
+target_link_libraries(pdrnav_magnetometer PUBLIC Eigen3::Eigen pdrnav::sdk PRIVATE Ceres::ceres yaml-cpp ZLIB::ZLIB)
 set_target_properties(pdrnav_magnetometer PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden

@@ -14,6 +14,7 @@
 
 #include "pdrnav/magnetometer/calibration_gates.hpp"
 #include "pdrnav/magnetometer/magnetometer_calibration.hpp"
+#include "pdrnav/sdk/angles.hpp"
 #include "pdrnav/sim/magnetometer_model.hpp"
 
 using namespace pdrnav::magnetometer;
@@ -29,7 +30,7 @@ Eigen::Matrix3d rot_zyx(double yaw, double pitch, double roll) {
       .toRotationMatrix();
 }
 
-double wrap_pi(double a) { return std::remainder(a, 2.0 * kPi); }
+using pdrnav::angles::wrap_pi;
 
 // m = A S b + h + noise, as in the simulator's MagnetometerModel.
 struct Magnetometer {

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "pdrnav/magnetometer/heading_filter.hpp"
+#include "pdrnav/sdk/angles.hpp"
 
 using namespace pdrnav::magnetometer;
 
@@ -14,11 +15,8 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-double wrap_pi(double a) { return std::remainder(a, kTwoPi); }
-double wrap_two_pi(double a) {
-  a = std::fmod(a, kTwoPi);
-  return a < 0.0 ? a + kTwoPi : a;
-}
+using pdrnav::angles::wrap_pi;
+using pdrnav::angles::wrap_two_pi;
 
 }  // namespace
 

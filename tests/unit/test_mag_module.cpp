@@ -19,13 +19,14 @@
 #include "pdrnav/magnetometer/calibration_store.hpp"
 #include "pdrnav/magnetometer/calibration_turn_detector.hpp"
 #include "pdrnav/magnetometer/magnetometer_heading_module.hpp"
+#include "pdrnav/sdk/angles.hpp"
 
 using namespace pdrnav::magnetometer;
 
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-double wrap_pi(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+using pdrnav::angles::wrap_pi;
 
 // A site like the trail scenario's: F 45.7 uT, I 58 deg, declination 11 deg east.
 ReferenceField site() {

@@ -4,15 +4,13 @@
 #include <cmath>
 #include <numbers>
 
+#include "pdrnav/sdk/angles.hpp"
+
 namespace pdrnav {
 
 namespace {
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-double wrap_pi(double a) { return std::remainder(a, kTwoPi); }
-double wrap_2pi(double a) {
-  const double h = std::fmod(a, kTwoPi);
-  return h < 0 ? h + kTwoPi : h;
-}
+using angles::wrap_pi;
+using angles::wrap_two_pi;
 }  // namespace
 
 HeadingFusion::HeadingFusion(std::vector<std::unique_ptr<HeadingAid>> aids, ContextManager contexts)
@@ -45,7 +43,7 @@ const FusedHeading& HeadingFusion::on_footfall(const Footfall& f, std::span<cons
   if (fused_.absolute) fused_.correction_rad = wrap_pi(fused_.correction_rad - f.rest_heading_correction_rad);
   // The heading before this footfall's outputs: the PDR heading with the held correction,
   // its variance grown by what the PDR heading accumulated since the correction was set.
-  const double fused_before = wrap_2pi(f.heading_rad + fused_.correction_rad);
+  const double fused_before = wrap_two_pi(f.heading_rad + fused_.correction_rad);
   const double variance_before = correction_variance_ + std::max(0.0, f.heading_variance - pdr_variance_at_correction_);
 
   fused_.switched = contexts_.update(f.t);
@@ -78,7 +76,7 @@ const FusedHeading& HeadingFusion::on_footfall(const Footfall& f, std::span<cons
     }
     if (applied) break;
   }
-  fused_.heading_rad = wrap_2pi(f.heading_rad + fused_.correction_rad);
+  fused_.heading_rad = wrap_two_pi(f.heading_rad + fused_.correction_rad);
   fused_.variance_rad2 = correction_variance_ + std::max(0.0, f.heading_variance - pdr_variance_at_correction_);
   return fused_;
 }

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "pdrnav/aiding/plugin_error.hpp"
+#include "pdrnav/sdk/angles.hpp"
 
 namespace pdrnav {
 
@@ -62,7 +63,6 @@ std::string number_text(double v) {
   return s.str();
 }
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 }  // namespace
 
@@ -155,12 +155,10 @@ HeadingOutput PluginHeadingAid::on_footfall(const Footfall& footfall, std::span<
            ") " + at);
     double h = out.heading_rad;
     if (r.kind == HeadingOutput::Kind::absolute_heading) {
-      h = std::fmod(h, kTwoPi);
-      if (h < 0.0) h += kTwoPi;
-      if (h >= kTwoPi) h = 0.0;
+      h = angles::wrap_two_pi(h);
     } else {
-      h = std::remainder(h, kTwoPi);
-      if (h <= -std::numbers::pi) h += kTwoPi;
+      h = angles::wrap_pi(h);
+      if (h <= -std::numbers::pi) h += angles::kTwoPi;  // the documented (-pi, pi]
     }
     r.heading_rad = h;
     r.variance_rad2 = out.variance_rad2;

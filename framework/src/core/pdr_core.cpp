@@ -5,12 +5,13 @@
 #include <cmath>
 #include <numbers>
 
+#include "pdrnav/sdk/angles.hpp"
+
 namespace pdrnav {
 
 namespace {
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
+using angles::wrap_pi;
 
-double wrap_pi(double a) { return std::remainder(a, kTwoPi); }
 
 double yaw_enu_of(const Eigen::Quaterniond& q) {
   const Eigen::Matrix3d r = q.toRotationMatrix();
@@ -19,8 +20,7 @@ double yaw_enu_of(const Eigen::Quaterniond& q) {
 
 // Compass heading (clockwise from north) of an ENU yaw (counter-clockwise from east).
 double compass_of(double yaw_enu) {
-  const double h = std::fmod(std::numbers::pi / 2 - yaw_enu, kTwoPi);
-  return h < 0 ? h + kTwoPi : h;
+  return angles::wrap_two_pi(std::numbers::pi / 2 - yaw_enu);
 }
 }  // namespace
 

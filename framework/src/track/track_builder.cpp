@@ -1,5 +1,7 @@
 #include "pdrnav/track/track_builder.hpp"
 
+#include "pdrnav/sdk/angles.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <numbers>
@@ -23,8 +25,7 @@ const TrackPoint& TrackBuilder::add(const Footfall& f, double heading_correction
   point_.position = previous + step;
   point_.velocity = velocity;
   point_.pdr_heading_rad = f.heading_rad;
-  const double h = std::fmod(f.heading_rad + heading_correction_rad, 2 * std::numbers::pi);
-  point_.heading_rad = h < 0 ? h + 2 * std::numbers::pi : h;
+  point_.heading_rad = angles::wrap_two_pi(f.heading_rad + heading_correction_rad);
   point_.roll_rad = f.accel_roll_rad;
   point_.pitch_rad = f.accel_pitch_rad;
   point_.step_length_m = step.head<2>().norm();

@@ -1,6 +1,7 @@
 #include "pdrnav/magnetometer/disturbance_detector.hpp"
 
 #include "pdrnav/magnetometer/magnetometer_calibration.hpp"
+#include "pdrnav/sdk/angles.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +15,7 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-double wrap_pi(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+using angles::wrap_pi;
 
 double median(std::vector<double> v) {
   const auto mid = v.size() / 2;

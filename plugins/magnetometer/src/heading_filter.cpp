@@ -3,19 +3,14 @@
 #include <cmath>
 #include <numbers>
 
+#include "pdrnav/sdk/angles.hpp"
+
 namespace pdrnav::magnetometer {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-
-double wrap_pi(double a) { return std::remainder(a, kTwoPi); }
-
-double wrap_two_pi(double a) {
-  a = std::fmod(a, kTwoPi);
-  if (a < 0.0) a += kTwoPi;
-  return a >= kTwoPi ? 0.0 : a;  // -1e-17 + 2pi rounds to 2pi
-}
+using angles::wrap_pi;
+using angles::wrap_two_pi;
 
 }  // namespace
 

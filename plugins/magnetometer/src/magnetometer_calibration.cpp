@@ -5,18 +5,16 @@
 #include <numbers>
 #include <vector>
 
+#include "pdrnav/sdk/angles.hpp"
+
 namespace pdrnav::magnetometer {
 
 namespace {
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
+using angles::kTwoPi;
+using angles::wrap_two_pi;
 // Huber weight below which a point counts as an outlier: residual > 3 thresholds (~4 sigma).
 constexpr double kOutlierWeight = 1.0 / 3.0;
-
-double wrap_2pi(double a) {
-  a = std::fmod(a, kTwoPi);
-  return a < 0.0 ? a + kTwoPi : a;
-}
 
 // Largest gap between consecutive azimuths on the circle (2 pi when there are none).
 double max_gap(std::vector<double>& az) {
@@ -92,7 +90,7 @@ Tilt tilt_from_specific_force(const Eigen::Vector3d& f) {
 
 double level_heading_rad(const Eigen::Vector2d& m) {
   // Eq. 1 with y to the left (FLU): facing north m = (H, 0); facing east m = (0, H).
-  return wrap_2pi(std::atan2(m.y(), m.x()));
+  return wrap_two_pi(std::atan2(m.y(), m.x()));
 }
 
 Eigen::Vector3d level(const Eigen::Vector3d& m, const Tilt& t) {

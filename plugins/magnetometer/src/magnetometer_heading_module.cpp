@@ -7,17 +7,14 @@
 #include <limits>
 #include <numbers>
 
+#include "pdrnav/sdk/angles.hpp"
+
 namespace pdrnav::magnetometer {
 
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-
-double wrap_2pi(double a) {
-  a = std::fmod(a, kTwoPi);
-  return a < 0.0 ? a + kTwoPi : a;
-}
+constexpr double kDeg = angles::kDegToRad;
+using angles::wrap_two_pi;
 
 std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
   char buf[160];
@@ -179,7 +176,7 @@ ModuleOutput MagnetometerHeadingModule::on_footfall(const ModuleInput& in) {
     const Eigen::Vector3d c = !calibration_         ? level(*body, in.tilt)
                               : calibration_levelled_ ? calibration_->apply(level(*body, in.tilt))
                                                       : level(calibration_->apply(*body), in.tilt);
-    mag_heading = wrap_2pi(level_heading_rad(c.head<2>()) + declination_rad_);
+    mag_heading = wrap_two_pi(level_heading_rad(c.head<2>()) + declination_rad_);
     DisturbanceInput di;
     di.field_magnitude_uT = c.norm();
     di.dip_rad = std::atan2(-c.z(), c.head<2>().norm());
