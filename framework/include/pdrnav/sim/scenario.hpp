@@ -12,14 +12,12 @@
 
 #include <Eigen/Core>
 
+#include "pdrnav/geo/site_field.hpp"
+
 namespace pdrnav::sim {
 
-struct Site {
-  double latitude_deg = -31.9398;
-  double longitude_deg = 115.9665;
-  double altitude_m = 0.0;  // above the WGS84 ellipsoid
-  std::string date = "2025-08-16";
-};
+// Where and when: the same type a deployment's `site:` uses (geo/site_field.hpp).
+using Site = geo::Site;
 
 // Gait at the reference speed; stride time scales with sqrt(reference / speed), stance and
 // pitch amplitudes follow (stance clamped to [min, max]).
@@ -130,7 +128,7 @@ struct Scenario {
   std::string file;
   std::uint64_t seed = 1;
   double rate_hz = 200.0;
-  Site site;
+  Site site{-31.9398, 115.9665, 0.0, "2025-08-16"};  // default: Perth
   GaitParameters gait;
   ImuErrorParameters imu;
   MagnetometerParameters magnetometer;
