@@ -73,16 +73,13 @@ class Host {
     throw ConfigProblem(std::string("params.") + key + ": required number is missing");
   }
   std::string text(const char* key, const std::string& default_value) const {
-    const char* v = nullptr;
-    return check(s_->config_text(s_->host_context, key, &v), key, "a text value") && v ? std::string(v)
-                                                                                         : default_value;
+    return string_value(s_->config_text, key, default_value, "a text value");
   }
   // A path param resolved against its config file's directory (ABI 1.1; a 1.0 host gives the
   // text as written).
   std::string path(const char* key, const std::string& default_value) const {
     if (!pdrnav_has_field(s_, pdrnav_host_services, config_path) || !s_->config_path) return text(key, default_value);
-    const char* v = nullptr;
-    return check(s_->config_path(s_->host_context, key, &v), key, "a path") && v ? std::string(v) : default_value;
+    return string_value(s_->config_path, key, default_value, "a path");
   }
   bool boolean(const char* key, bool default_value) const {
     std::int32_t v = default_value ? 1 : 0;
@@ -106,6 +103,12 @@ class Host {
   }
 
  private:
+  using StringService = std::int32_t (*)(void*, const char*, const char**);
+  std::string string_value(StringService service, const char* key, const std::string& default_value,
+                           const char* expected) const {
+    const char* v = nullptr;
+    return check(service(s_->host_context, key, &v), key, expected) && v ? std::string(v) : default_value;
+  }
   // True when found; throws on a wrong type.
   static bool check(std::int32_t result, const char* key, const char* expected) {
     if (result == PDRNAV_CONFIG_WRONG_TYPE) throw ConfigProblem(std::string("params.") + key + ": expected " + expected);
@@ -295,33 +298,27 @@ struct Trampolines {
       log_exception(host, "destroy");
     }
   }
-  static std::int32_t seed(pdrnav_instance* instance, double heading, double variance) noexcept {
+  // Runs `body` on the instance; an exception is logged as "call: what" and becomes an error.
+  template <class Body>
+  static std::int32_t guarded(pdrnav_instance* instance, const char* call, Body&& body) noexcept {
     try {
-      self(instance)->seed(heading, variance);
+      body(*self(instance));
       return PDRNAV_OK;
     } catch (...) {
-      log_exception(self(instance)->host(), "seed");
+      log_exception(self(instance)->host(), call);
       return PDRNAV_ERROR;
     }
   }
+  static std::int32_t seed(pdrnav_instance* instance, double heading, double variance) noexcept {
+    return guarded(instance, "seed", [&](HeadingAidPlugin& p) { p.seed(heading, variance); });
+  }
   static std::int32_t set_active(pdrnav_instance* instance, std::int32_t active) noexcept {
-    try {
-      self(instance)->set_active(active != 0);
-      return PDRNAV_OK;
-    } catch (...) {
-      log_exception(self(instance)->host(), "set_active");
-      return PDRNAV_ERROR;
-    }
+    return guarded(instance, "set_active", [&](HeadingAidPlugin& p) { p.set_active(active != 0); });
   }
   static std::int32_t on_footfall(pdrnav_instance* instance, const pdrnav_footfall* footfall,
                                   const pdrnav_samples* samples, pdrnav_heading_output* output) noexcept {
-    try {
-      to_abi(self(instance)->on_footfall(*footfall, SampleRange(samples)), output);
-      return PDRNAV_OK;
-    } catch (...) {
-      log_exception(self(instance)->host(), "on_footfall");
-      return PDRNAV_ERROR;
-    }
+    return guarded(instance, "on_footfall",
+                   [&](HeadingAidPlugin& p) { to_abi(p.on_footfall(*footfall, SampleRange(samples)), output); });
   }
 };
 
