@@ -101,6 +101,7 @@ RunSummary run_pipeline(const RunRequest& request) {
       summary.aided_footfalls += h.source != "pdr";
       p = &track.add(f, h.correction_rad, h.variance_rad2, h.source, h.context, h.absolute);
       stride.erase(stride.begin(), cut);
+      const auto& active = fusion->contexts().active_instances();
       for (std::size_t i = 0; i < fusion->aids().size(); ++i) {
         const HeadingOutput& o = fusion->last_outputs()[i];
         AidSummary& a = summary.aid_summaries[i];
@@ -108,14 +109,8 @@ RunSummary run_pipeline(const RunRequest& request) {
         a.spoke += o.kind != HeadingOutput::Kind::none;
         a.disturbed += (o.flags & PDRNAV_FLAG_DISTURBED) != 0;
         if (!o.status.empty()) a.last_status = o.status;
-      }
-      if (aid_log) {
-        const auto& active = fusion->contexts().active_instances();
-        for (std::size_t i = 0; i < fusion->aids().size(); ++i) {
-          const std::string& name = fusion->aids()[i]->instance_name();
-          const bool on = std::find(active.begin(), active.end(), name) != active.end();
-          aid_log->write(f.t, f.index, name, on, fusion->last_outputs()[i]);
-        }
+        if (aid_log)
+          aid_log->write(f.t, f.index, a.instance, std::find(active.begin(), active.end(), a.instance) != active.end(), o);
       }
     } else {
       p = &track.add(f);
