@@ -10,10 +10,10 @@ input:
   skip_bad_rows: false           # true: malformed rows are skipped and counted instead of stopping the run
 
 pdr:
-  alignment:                     # coarse alignment at rest before navigation starts
-    duration_s: 0.4              # s of continuous stillness needed (roll, pitch, gyro bias from its mean)
-    max_gyro_deg_s: 2.865        # |gyro| above this restarts the window (0.05 rad/s; a creeping foot must not bias the gyro)
-    max_accel_deviation_mps2: 0.6   # | |f| - g | above this restarts the window, m/s^2
+  alignment:                     # coarse alignment (roll, pitch) on the first stance; "still" = the detector's base test
+    duration_s: 0.4              # a rest this long aligns at once, s
+    min_stance_s: 0.1            # else the first still period this long aligns when it ends (a walk that starts in motion), s
+    max_accel_deviation_mps2: 0.6   # | |mean f| - g | above this: not a foot on the ground, wait for the next, m/s^2
     initial_heading_deg: 0       # compass heading (clockwise from north) given to body x at the start
 
   timing:                        # irregular timestamps (see docs/formats.md)
@@ -40,19 +40,24 @@ pdr:
     gyro_noise_deg_s: 0.5        # gyro white noise (inflated), deg/s
     accel_bias_walk_mps2_sqrt_s: 1.0e-4   # accelerometer bias random walk, m/s^2/sqrt(s)
     gyro_bias_walk_deg_s_sqrt_s: 5.7296e-4  # gyro bias random walk, deg/s/sqrt(s) (1e-5 rad/s/sqrt(s))
-    zupt_noise_mps: 0.01         # zero-velocity measurement noise, m/s
-    zupt_lever_arm_m: 0.15       # ZUPT noise grows by this x |gyro| (m/s per rad/s): a rolling foot moves at |w x r|, r = sensor to heel/toe pivot, m
-    zaru: true                   # zero angular rate update while still (keeps the gyro bias)
-    zaru_min_stance_s: 1.5       # ZARU only in rests: the one after the alignment and stances at least this long, s
+    zupt_noise_mps: 0.01         # stance (rolling-contact) measurement noise, m/s
+    # The stance measurement: the foot rolls over its sole, so the sensor moves at h x (w_y, -w_x, 0)
+    # (world rate), h = the sensor's height above the rolling contact, estimated by the filter.
+    rolling_height_m: 0.05       # initial h, m (foot-mounted sensors sit 0.02-0.15 m above the sole)
+    rolling_height_sigma_m: 0.05 # its initial 1-sigma, m (0: h fixed at rolling_height_m)
+    rolling_height_walk_m_sqrt_s: 1.0e-4  # its random walk, m/sqrt(s) (the mount may settle)
+    zupt_lever_arm_m: 0.15       # what the model leaves out grows the noise by this x |gyro| (m/s per rad/s), m
+    zaru: true                   # zero yaw-rate update in rests (the vertical gyro bias; tilt creep is the ZUPT's)
+    zaru_min_stance_s: 1.5       # ZARU only in rests: the one the walk starts with and stances at least this long, s
                                  # (a walking stance wobbles at 0.01-0.05 rad/s, which a ZARU would learn as bias)
-    zaru_noise_deg_s: 0.2        # its measurement noise, deg/s
-    zaru_max_rate_deg_s: 4.58    # only below this |gyro| (0.08 rad/s): a rolling foot would corrupt the bias
+    zaru_block_s: 0.1            # one ZARU per block of a rest (its mean rate): creep is correlated, s
+    zaru_noise_deg_s: 0.05       # a block's 1-sigma floor (how fast a resting foot may creep about the vertical; more if the block is noisier), deg/s
     saturated_rate_sigma_deg_s: 573   # spread of the rate a clipped gyro hides (10 rad/s), deg/s;
                                       # the clip level comes from the sensor profile's gyro_range_deg_s
     initial_tilt_sigma_deg: 1.0  # initial roll/pitch uncertainty, deg
     initial_heading_sigma_deg: 0.1   # initial heading uncertainty (relative heading), deg
     initial_accel_bias_sigma_mps2: 0.05  # initial accelerometer bias uncertainty, m/s^2
-    initial_gyro_bias_sigma_deg_s: 0.05  # initial gyro bias uncertainty after alignment, deg/s
+    initial_gyro_bias_sigma_deg_s: 0.5   # gyro bias prior (it starts at 0; MEMS turn-on bias), deg/s
 
 # Where and when (optional): the site's IGRF-14 field is offered to every heading aid
 # (declination for true headings; field strength and dip as the disturbance reference).

@@ -159,7 +159,7 @@ TEST(PluginAbi, FixedOffsetReturnsItsCorrection) {
   ASSERT_EQ(aids.size(), 1u);
   aids[0]->set_active(true);
   aids[0]->seed(90 * kDeg, 0.01);
-  const std::vector<ImuSample> samples(7);
+  const std::vector<NavigatedSample> samples(7);
   const auto out = aids[0]->on_footfall(some_footfall(), samples, 1.0, 0.01, false);
   EXPECT_EQ(out.kind, HeadingOutput::Kind::heading_correction);
   EXPECT_NEAR(out.heading_rad, -10 * kDeg, 1e-12);  // wrapped to (-pi, pi]

@@ -103,7 +103,9 @@ void BM_HeadingHostTwoPluginsPerFootfall(benchmark::State& state) {
   contexts.active["outdoor"] = {"offset", "quiet"};
   HeadingFusion fusion(std::move(aids), ContextManager(contexts));
   const auto& walk = walk_samples();
-  const std::span<const ImuSample> stride(walk.data(), 200);
+  std::vector<NavigatedSample> navigated(200);
+  for (std::size_t i = 0; i < navigated.size(); ++i) navigated[i].raw = walk[i];
+  const std::span<const NavigatedSample> stride(navigated);
   Footfall f;
   f.step = Eigen::Vector3d(0.3, 0.6, 0.0);
   for (auto _ : state) {

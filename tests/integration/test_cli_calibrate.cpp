@@ -146,7 +146,8 @@ TEST_F(CliCalibrate, CircleMatchesTheSimulatorsTruth) {
     std::size_t k = 0;
     for (std::size_t i = 1; i < truth_t.size(); ++i)
       if (std::abs(truth_t[i] - t) < std::abs(truth_t[k] - t)) k = i;
-    ASSERT_LT(std::abs(truth_t[k] - t), 0.1) << t;
+    // The truth's stance ends at heel-off; the detector's a little later, as the heel rises.
+    ASSERT_LT(std::abs(truth_t[k] - t), 0.25) << t;
     const double e = wrap180(heading + decl[0] - truth_heading[k]);
     sum += e;
     sum2 += e * e;

@@ -39,8 +39,8 @@ TEST_F(SimulatedWalks, ShortScenarioPdrOnlyMatchesItsBaseline) {
   const std::string score = capture("evaluate --truth " + out + " " + out + "/track.csv --align 5 --json");
   std::printf("%s", score.c_str());
   EXPECT_EQ(json_number(score, "missed"), 0.0);
-  // docs/baseline.md, seed 1: mean 0.50 %, max 1.12 %.
-  EXPECT_LT(json_number(score, "mean_pct"), 0.7);
+  // docs/baseline.md, seed 1 (the rolling foot): mean 0.71 %, max 1.11 %.
+  EXPECT_LT(json_number(score, "mean_pct"), 0.9);
   EXPECT_LT(json_number(score, "max_pct"), 1.5);
 }
 

@@ -23,7 +23,7 @@ class ScriptedAid : public HeadingAid {
     ++seeds;
   }
   void set_active(bool a) override { active = a; }
-  HeadingOutput on_footfall(const Footfall&, std::span<const ImuSample>, double, double, bool) override {
+  HeadingOutput on_footfall(const Footfall&, std::span<const NavigatedSample>, double, double, bool) override {
     ++calls;
     HeadingOutput o;
     o.kind = kind_;

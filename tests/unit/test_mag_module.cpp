@@ -82,7 +82,7 @@ TEST(MagTurnDetector, FindsTheLatestFullTurnAndRetriesHalfATurnLater) {
   CalibrationTurnDetector det;  // 340 deg, 120 s, 12 points
   int ready_at = -1;
   for (int k = 0; k < 30 && ready_at < 0; ++k)
-    if (det.add(k, 22.5 * kDeg, Eigen::Vector3d(k, 0, 0))) ready_at = k;
+    if (det.add(k, 22.5 * kDeg, {Eigen::Vector3d(k, 0, 0)})) ready_at = k;
   // Headings 22.5, 45, ...: 340 deg between two readings first at k = 16 (382.5 against
   // 22.5 at k = 0), and k = 0 is the latest start that far back: 17 points.
   EXPECT_EQ(ready_at, 16);
@@ -90,11 +90,11 @@ TEST(MagTurnDetector, FindsTheLatestFullTurnAndRetriesHalfATurnLater) {
   det.consume(false);  // rejected: k 8..16 stay, a turn from k = 8 (202.5) is complete at 562.5
   int again = -1;
   for (int k = 17; k < 40 && again < 0; ++k)
-    if (det.add(k, 22.5 * kDeg, Eigen::Vector3d(k, 0, 0))) again = k;
+    if (det.add(k, 22.5 * kDeg, {Eigen::Vector3d(k, 0, 0)})) again = k;
   EXPECT_EQ(again, 24);
   // Too slow: a full turn spread over 200 s never counts.
   CalibrationTurnDetector slow;
-  for (int k = 0; k < 200; ++k) EXPECT_FALSE(slow.add(k, 1.8 * kDeg, Eigen::Vector3d(k, 0, 0)));
+  for (int k = 0; k < 200; ++k) EXPECT_FALSE(slow.add(k, 1.8 * kDeg, {Eigen::Vector3d(k, 0, 0)}));
 }
 
 TEST(MagModule, CalibratesAtTheCircleThenGivesTrueHeading) {

@@ -58,24 +58,26 @@ TEST(ErrorStateFilter, BlockPropagationEqualsDenseTransition) {
   const Eigen::Matrix3d r = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   const Eigen::Vector3d fn(1.5, -0.7, 10.3);
   for (int k = 0; k < 50; ++k) f.propagate(r, fn, 0.005);
-  f.zero_velocity_update(Eigen::Vector3d(0.01, 0.02, -0.01));
-  const ErrorStateFilter::Matrix15 p0 = f.covariance();
+  f.rolling_contact_update(Eigen::Vector3d(0.01, 0.02, -0.01), Eigen::Vector3d(0.3, -0.2, 0.0), 0.05,
+                           Eigen::Vector3d::Constant(0.01));
+  const ErrorStateFilter::Matrix p0 = f.covariance();
   const double dt = 0.005;
   f.propagate(r, fn, dt);
 
-  ErrorStateFilter::Matrix15 fd = ErrorStateFilter::Matrix15::Identity();
+  ErrorStateFilter::Matrix fd = ErrorStateFilter::Matrix::Identity();
   Eigen::Matrix3d skew;
   skew << 0, -fn.z(), fn.y(), fn.z(), 0, -fn.x(), -fn.y(), fn.x(), 0;
   fd.block<3, 3>(0, 3) = Eigen::Matrix3d::Identity() * dt;
   fd.block<3, 3>(3, 6) = -skew * dt;
   fd.block<3, 3>(3, 9) = -r * dt;
   fd.block<3, 3>(6, 12) = -r * dt;
-  ErrorStateFilter::Matrix15 q = ErrorStateFilter::Matrix15::Zero();
+  ErrorStateFilter::Matrix q = ErrorStateFilter::Matrix::Zero();
   q.diagonal().segment<3>(3).setConstant(fp.accel_noise_mps2 * fp.accel_noise_mps2 * dt);
   q.diagonal().segment<3>(6).setConstant(fp.gyro_noise_rad_s * fp.gyro_noise_rad_s * dt);
   q.diagonal().segment<3>(9).setConstant(fp.accel_bias_walk_mps2_sqrt_s * fp.accel_bias_walk_mps2_sqrt_s * dt);
   q.diagonal().segment<3>(12).setConstant(fp.gyro_bias_walk_rad_s_sqrt_s * fp.gyro_bias_walk_rad_s_sqrt_s * dt);
-  const ErrorStateFilter::Matrix15 expected = fd * p0 * fd.transpose() + q;
+  q(15, 15) = fp.rolling_height_walk_m_sqrt_s * fp.rolling_height_walk_m_sqrt_s * dt;
+  const ErrorStateFilter::Matrix expected = fd * p0 * fd.transpose() + q;
   EXPECT_LT((f.covariance() - expected).cwiseAbs().maxCoeff(), 1e-15 + 1e-12 * expected.cwiseAbs().maxCoeff());
 }
 
@@ -85,13 +87,13 @@ TEST(ErrorStateFilter, ZeroVelocityUpdateRemovesVelocityErrorAndShrinksCovarianc
   for (int k = 0; k < 100; ++k) f.propagate(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, kG), 0.005);
   const double before = f.covariance().block(3, 3, 3, 3).trace();
   const Eigen::Vector3d v(0.2, -0.1, 0.05);
-  const auto dx = f.zero_velocity_update(v);
+  const auto dx = f.rolling_contact_update(v, Eigen::Vector3d::Zero(), 0.05, Eigen::Vector3d::Constant(0.01));
   // The correction brings the velocity almost exactly to zero (measurement noise 0.01 m/s).
   EXPECT_LT((v + dx.segment<3>(ErrorStateFilter::kVel)).norm(), 0.01);
   EXPECT_LT(f.covariance().block(3, 3, 3, 3).trace(), 0.05 * before);
   // The covariance stays symmetric positive definite.
   EXPECT_LT((f.covariance() - f.covariance().transpose()).cwiseAbs().maxCoeff(), 1e-15);
-  EXPECT_EQ(Eigen::LLT<ErrorStateFilter::Matrix15>(f.covariance()).info(), Eigen::Success);
+  EXPECT_EQ(Eigen::LLT<ErrorStateFilter::Matrix>(f.covariance()).info(), Eigen::Success);
 }
 
 ImuSample still_sample(double t, const Eigen::Quaterniond& q, const Eigen::Vector3d& gyro_bias, std::mt19937& rng) {

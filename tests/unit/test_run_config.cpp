@@ -13,7 +13,7 @@ TEST(RunConfig, ReferenceFileMatchesBuiltInDefaults) {
   const PdrParameters d;
   auto near = [](double a, double b) { return std::abs(a - b) <= 2e-3 * std::max(std::abs(b), 1e-12); };
   EXPECT_TRUE(near(c.pdr.alignment.duration_s, d.alignment.duration_s));
-  EXPECT_TRUE(near(c.pdr.alignment.max_gyro_rad_s, d.alignment.max_gyro_rad_s));
+  EXPECT_TRUE(near(c.pdr.alignment.min_stance_s, d.alignment.min_stance_s));
   EXPECT_TRUE(near(c.pdr.alignment.max_accel_dev_mps2, d.alignment.max_accel_dev_mps2));
   EXPECT_TRUE(near(c.pdr.timing.max_gap_s, d.timing.max_gap_s));
   EXPECT_TRUE(near(c.pdr.timing.max_step_s, d.timing.max_step_s));
@@ -36,10 +36,13 @@ TEST(RunConfig, ReferenceFileMatchesBuiltInDefaults) {
   EXPECT_TRUE(near(c.pdr.filter.gyro_bias_walk_rad_s_sqrt_s, d.filter.gyro_bias_walk_rad_s_sqrt_s));
   EXPECT_TRUE(near(c.pdr.filter.zupt_noise_mps, d.filter.zupt_noise_mps));
   EXPECT_TRUE(near(c.pdr.filter.zupt_lever_arm_m, d.filter.zupt_lever_arm_m));
+  EXPECT_TRUE(near(c.pdr.filter.rolling_height_m, d.filter.rolling_height_m));
+  EXPECT_TRUE(near(c.pdr.filter.rolling_height_sigma_m, d.filter.rolling_height_sigma_m));
+  EXPECT_TRUE(near(c.pdr.filter.rolling_height_walk_m_sqrt_s, d.filter.rolling_height_walk_m_sqrt_s));
   EXPECT_EQ(c.pdr.filter.zaru, d.filter.zaru);
   EXPECT_TRUE(near(c.pdr.filter.zaru_min_stance_s, d.filter.zaru_min_stance_s));
   EXPECT_TRUE(near(c.pdr.filter.zaru_noise_rad_s, d.filter.zaru_noise_rad_s));
-  EXPECT_TRUE(near(c.pdr.filter.zaru_max_rate_rad_s, d.filter.zaru_max_rate_rad_s));
+  EXPECT_TRUE(near(c.pdr.filter.zaru_block_s, d.filter.zaru_block_s));
   EXPECT_TRUE(near(c.pdr.filter.saturated_rate_sigma_rad_s, d.filter.saturated_rate_sigma_rad_s));
   EXPECT_TRUE(near(c.pdr.filter.initial_tilt_sigma_rad, d.filter.initial_tilt_sigma_rad));
   EXPECT_TRUE(near(c.pdr.filter.initial_heading_sigma_rad, d.filter.initial_heading_sigma_rad));

@@ -20,7 +20,7 @@ namespace {
 const char* kWalk = R"(
 name: consistency
 start_heading_deg: 30
-gait: {start_still_s: 2, end_still_s: 1}
+gait: {start_still_s: 2, end_still_s: 1, stance_wobble_deg_s: 0}  # ideal ZUPTs need a still foot-flat
 segments:
   - {type: circle, radius_m: 3, turns: 1, direction: left}
   - {type: straight, length_m: 40, heading_deg: 75, climb_m: 3}

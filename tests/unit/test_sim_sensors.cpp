@@ -54,7 +54,7 @@ segments: [{type: stop, duration_s: 1}]
   SimSample s;
   double n = 0;
   while (sim.next(s)) {
-    const Eigen::Vector3d g = s.measured.gyro, a = s.measured.accel - s.ideal.accel;
+    const Eigen::Vector3d g = s.measured.gyro - s.ideal.gyro, a = s.measured.accel - s.ideal.accel;
     sg += g;
     sg2 += g.cwiseProduct(g);
     sa += a;

@@ -278,18 +278,22 @@ void add_calibrate_command(CLI::App& app) {
     x.points = collect(*opt, profile, config);
     std::vector<Eigen::Vector3d> m;
     for (const auto& p : x.points) m.push_back(p.body);
-    try {
-      x.result = mag::MagnetometerCalibrator().calibrate(m);
-    } catch (const std::exception& e) {
-      throw std::runtime_error(opt->input + ": calibration failed: " + e.what());
-    }
     mag::CalibrationGateParameters gates;
     gates.min_points = opt->min_points;
     gates.max_azimuth_gap_deg = opt->max_gap_deg;
-    x.verdict = mag::check_calibration(x.result.calibration, gates);
+    bool fitted = false;
+    try {
+      x.result = mag::MagnetometerCalibrator().calibrate(m);
+      fitted = true;
+      x.verdict = mag::check_calibration(x.result.calibration, gates);
+    } catch (const std::exception& e) {
+      // Points that fit no ellipse at all (a straight walk): a rejection like the gates'.
+      x.result.calibration.stats.points = m.size();
+      x.verdict.failures.push_back({mag::Gate::kConvergence, e.what()});
+    }
     // The points are level already: heading from the corrected field with zero tilt.
     for (const auto& p : x.points) x.heading_deg.push_back(mag::heading_rad(x.result.calibration.apply(p.body), p.tilt) / kDeg);
-    if (!opt->plot.empty()) {
+    if (!opt->plot.empty() && fitted) {
       std::vector<Eigen::Vector2d> raw;
       for (const auto& p : m) raw.push_back((x.result.plane.rotation * p).head<2>());
       write_plot(opt->plot, raw, x.result);

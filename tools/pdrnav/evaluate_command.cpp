@@ -10,6 +10,7 @@
 #include "pdrnav/eval/report.hpp"
 #include "pdrnav/eval/scoring.hpp"
 #include "pdrnav/eval/sim_truth.hpp"
+#include "pdrnav/eval/stride_metrics.hpp"
 #include "pdrnav/eval/track_file.hpp"
 #include "pdrnav/eval/truth_scoring.hpp"
 
@@ -23,6 +24,7 @@ struct EvaluateOptions {
   std::string truth;
   std::optional<double> align_m;
   std::string aid_log;
+  std::string per_stride;
   bool loop = false;
   bool json = false;
   double tolerance_s = eval::GcpOptions{}.match_tolerance_s;
@@ -69,6 +71,11 @@ void add_evaluate_command(CLI::App& app) {
                                   "against the simulated anomalies")
                       ->check(CLI::ExistingFile);
   aid_log->needs(truth);
+  auto* per_stride = cmd->add_option("--per-stride", opt->per_stride,
+                                     "With --gcp or --truth: write one CSV row per stride (t, distance, position "
+                                     "error, stride length against the truth's, heading error of the stride)")
+                         ->type_name("FILE");
+  per_stride->excludes("--loop");
   strides->needs(gcp);
   tolerance->needs(gcp);
   align->needs(truth);
@@ -82,6 +89,7 @@ void add_evaluate_command(CLI::App& app) {
       eval::TruthOptions options;
       options.align_min_distance_m = opt->align_m;
       const auto score = eval::score_truth(track, opt->truth, options);
+      if (!opt->per_stride.empty()) eval::write_stride_csv(opt->per_stride, score.stride_stats);
       const auto seed = eval::read_sim_seed(eval::sim_truth_files(opt->truth).meta);
       std::vector<eval::DisturbanceScore> flags;
       const eval::DisturbanceClasses classes;
@@ -101,6 +109,7 @@ void add_evaluate_command(CLI::App& app) {
       eval::GcpOptions options;
       options.match_tolerance_s = opt->tolerance_s;
       const auto score = eval::score_gcp(track, truth, options);
+      if (!opt->per_stride.empty()) eval::write_stride_csv(opt->per_stride, score.stride_stats);
       out = opt->json ? eval::to_json(score) + "\n" : eval::format_table(score);
     }
     std::cout << out << std::flush;

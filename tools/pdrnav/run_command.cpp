@@ -25,6 +25,8 @@ void print_summary(std::FILE* out, const RunRequest& req, const RunSummary& s) {
   std::fprintf(out, "distance   %.2f m\n", s.distance_m);
   std::fprintf(out, "final      x %.2f m east, y %.2f m north, z %.2f m up; heading %.1f deg\n", s.final_position.x(),
               s.final_position.y(), s.final_position.z(), s.final_heading_deg);
+  std::fprintf(out, "stance     sensor %.3f m above the rolling contact (+- %.3f m, estimated)\n", s.pdr.rolling_height_m,
+               s.pdr.rolling_height_sigma_m);
   std::fprintf(out, "speed      %.0f samples/s (%.3f s wall)\n", s.samples_per_s, s.wall_s);
   if (!req.output.empty() && req.output != "-") std::fprintf(out, "track      %s\n", req.output.c_str());
   if (s.rows_skipped) std::fprintf(out, "warning    %llu bad rows skipped; first: %s\n",
@@ -70,7 +72,9 @@ void print_json(std::FILE* out, const RunRequest& req, const RunSummary& s) {
   w.field("final_heading_deg", s.final_heading_deg)
       .field("aligned_at_s", s.pdr.aligned_at_t)
       .field("still_samples", s.pdr.still_samples)
-      .field("saturated_samples", s.pdr.saturated_samples);
+      .field("saturated_samples", s.pdr.saturated_samples)
+      .field("rolling_height_m", s.pdr.rolling_height_m)
+      .field("rolling_height_sigma_m", s.pdr.rolling_height_sigma_m);
   w.key("timing")
       .begin_object()
       .field("duplicate_rows", t.duplicate_rows)

@@ -37,7 +37,7 @@ void HeadingFusion::activate_current(double fused_heading, double variance) {
   }
 }
 
-const FusedHeading& HeadingFusion::on_footfall(const Footfall& f, std::span<const ImuSample> samples) {
+const FusedHeading& HeadingFusion::on_footfall(const Footfall& f, std::span<const NavigatedSample> samples) {
   // An absolute fused heading never had the PDR drift that the filter removes while the
   // walker stands (Footfall::rest_heading_correction_rad): keep it out.
   if (fused_.absolute) fused_.correction_rad = wrap_pi(fused_.correction_rad - f.rest_heading_correction_rad);

@@ -110,7 +110,7 @@ void PluginHeadingAid::set_active(bool active) {
   check_call(d.set_active(instance_, active ? 1 : 0), "set_active");
 }
 
-HeadingOutput PluginHeadingAid::on_footfall(const Footfall& footfall, std::span<const ImuSample> samples,
+HeadingOutput PluginHeadingAid::on_footfall(const Footfall& footfall, std::span<const NavigatedSample> samples,
                                             double fused_heading_rad, double fused_variance_rad2,
                                             bool fused_absolute) {
   footfall_index_ = footfall.index;
@@ -121,11 +121,18 @@ HeadingOutput PluginHeadingAid::on_footfall(const Footfall& footfall, std::span<
   for (std::size_t i = 0; i < samples.size(); ++i) {
     pdrnav_imu_sample& o = samples_[i];
     o = pdrnav_imu_sample{};
-    o.t = samples[i].t;
-    copy3(o.gyro, samples[i].gyro);
-    copy3(o.accel, samples[i].accel);
-    copy3(o.mag, samples[i].mag);
-    o.has_mag = samples[i].has_mag ? 1 : 0;
+    const ImuSample& raw = samples[i].raw;
+    o.t = raw.t;
+    copy3(o.gyro, raw.gyro);
+    copy3(o.accel, raw.accel);
+    copy3(o.mag, raw.mag);
+    o.has_mag = raw.has_mag ? 1 : 0;
+    const Eigen::Quaterniond& q = samples[i].attitude;
+    o.attitude_wxyz[0] = q.w();
+    o.attitude_wxyz[1] = q.x();
+    o.attitude_wxyz[2] = q.y();
+    o.attitude_wxyz[3] = q.z();
+    o.stance = samples[i].stance ? 1 : 0;
   }
   pdrnav_samples span{};
   span.struct_size = sizeof span;

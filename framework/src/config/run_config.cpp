@@ -17,7 +17,7 @@ double degrees(const ConfigNode& n, const std::string& key, double default_rad, 
 
 void read_alignment(const ConfigNode& n, AlignmentParameters& p) {
   p.duration_s = n.number("duration_s", p.duration_s, 0.05, 60.0);
-  p.max_gyro_rad_s = degrees(n, "max_gyro_deg_s", p.max_gyro_rad_s, 0.01, 1000.0);
+  p.min_stance_s = n.number("min_stance_s", p.min_stance_s, 0.01, 10.0);
   p.max_accel_dev_mps2 = n.number("max_accel_deviation_mps2", p.max_accel_dev_mps2, 0.01, 10.0);
   p.initial_heading_deg = n.number("initial_heading_deg", p.initial_heading_deg, -360.0, 360.0);
   n.reject_unknown_keys();
@@ -56,11 +56,14 @@ void read_filter(const ConfigNode& n, FilterParameters& p) {
   p.accel_bias_walk_mps2_sqrt_s = n.number("accel_bias_walk_mps2_sqrt_s", p.accel_bias_walk_mps2_sqrt_s, 0.0, 1.0);
   p.gyro_bias_walk_rad_s_sqrt_s = degrees(n, "gyro_bias_walk_deg_s_sqrt_s", p.gyro_bias_walk_rad_s_sqrt_s, 0.0, 10.0);
   p.zupt_noise_mps = n.number("zupt_noise_mps", p.zupt_noise_mps, 1e-6, 10.0);
+  p.rolling_height_m = n.number("rolling_height_m", p.rolling_height_m, 0.0, 0.5);
+  p.rolling_height_sigma_m = n.number("rolling_height_sigma_m", p.rolling_height_sigma_m, 0.0, 0.5);
+  p.rolling_height_walk_m_sqrt_s = n.number("rolling_height_walk_m_sqrt_s", p.rolling_height_walk_m_sqrt_s, 0.0, 0.1);
   p.zupt_lever_arm_m = n.number("zupt_lever_arm_m", p.zupt_lever_arm_m, 0.0, 2.0);
   p.zaru = n.boolean("zaru", p.zaru);
   p.zaru_min_stance_s = n.number("zaru_min_stance_s", p.zaru_min_stance_s, 0.0, 3600.0);
+  p.zaru_block_s = n.number("zaru_block_s", p.zaru_block_s, 1e-3, 10.0);
   p.zaru_noise_rad_s = degrees(n, "zaru_noise_deg_s", p.zaru_noise_rad_s, 1e-6, 100.0);
-  p.zaru_max_rate_rad_s = degrees(n, "zaru_max_rate_deg_s", p.zaru_max_rate_rad_s, 0.0, 1000.0);
   p.saturated_rate_sigma_rad_s = degrees(n, "saturated_rate_sigma_deg_s", p.saturated_rate_sigma_rad_s, 0.0, 10000.0);
   p.initial_tilt_sigma_rad = degrees(n, "initial_tilt_sigma_deg", p.initial_tilt_sigma_rad, 1e-6, 90.0);
   p.initial_heading_sigma_rad = degrees(n, "initial_heading_sigma_deg", p.initial_heading_sigma_rad, 1e-6, 180.0);

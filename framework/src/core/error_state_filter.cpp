@@ -24,6 +24,7 @@ void ErrorStateFilter::reset(double tilt_sigma_rad, double heading_sigma_rad, do
   p_(kAtt + 2, kAtt + 2) = heading_sigma_rad * heading_sigma_rad;
   p_.diagonal().segment<3>(kAccelBias).setConstant(accel_bias_sigma * accel_bias_sigma);
   p_.diagonal().segment<3>(kGyroBias).setConstant(gyro_bias_sigma * gyro_bias_sigma);
+  p_(kRollingHeight, kRollingHeight) = params_.rolling_height_sigma_m * params_.rolling_height_sigma_m;
 }
 
 void ErrorStateFilter::propagate(const Eigen::Matrix3d& r_nb, const Eigen::Vector3d& f_world, double dt) {
@@ -32,8 +33,8 @@ void ErrorStateFilter::propagate(const Eigen::Matrix3d& r_nb, const Eigen::Vecto
   const Eigen::Matrix3d fvba = -r_nb * dt;
   const Eigen::Matrix3d& fphibg = fvba;
 
-  // A = F P, one block row at a time (the bias rows are unchanged).
-  Matrix15 a = p_;
+  // A = F P, one block row at a time (the bias and height rows are unchanged).
+  Matrix a = p_;
   a.middleRows<3>(kPos).noalias() += dt * p_.middleRows<3>(kVel);
   a.middleRows<3>(kVel).noalias() += fvphi * p_.middleRows<3>(kAtt);
   a.middleRows<3>(kVel).noalias() += fvba * p_.middleRows<3>(kAccelBias);
@@ -51,12 +52,14 @@ void ErrorStateFilter::propagate(const Eigen::Matrix3d& r_nb, const Eigen::Vecto
   const double qa = params_.gyro_noise_rad_s * params_.gyro_noise_rad_s * dt;
   const double qba = params_.accel_bias_walk_mps2_sqrt_s * params_.accel_bias_walk_mps2_sqrt_s * dt;
   const double qbg = params_.gyro_bias_walk_rad_s_sqrt_s * params_.gyro_bias_walk_rad_s_sqrt_s * dt;
+  const double qh = params_.rolling_height_walk_m_sqrt_s * params_.rolling_height_walk_m_sqrt_s * dt;
   for (int i = 0; i < 3; ++i) {
     p_(kVel + i, kVel + i) += qv;
     p_(kAtt + i, kAtt + i) += qa;
     p_(kAccelBias + i, kAccelBias + i) += qba;
     p_(kGyroBias + i, kGyroBias + i) += qbg;
   }
+  p_(kRollingHeight, kRollingHeight) += qh;
 }
 
 void ErrorStateFilter::add_attitude_variance(double variance_rad2) {
@@ -67,43 +70,41 @@ void ErrorStateFilter::add_attitude_variance(const Eigen::Vector3d& axis_world, 
   p_.block<3, 3>(kAtt, kAtt).noalias() += variance_rad2 * axis_world * axis_world.transpose();
 }
 
-ErrorStateFilter::Vector15 ErrorStateFilter::zero_velocity_update(const Eigen::Vector3d& v_estimated,
-                                                                 double velocity_sigma_mps) {
-  const double sv = velocity_sigma_mps > 0 ? velocity_sigma_mps : params_.zupt_noise_mps;
-  // H selects dv: P H^T is a block column of P and H P H^T a diagonal block.
-  const Eigen::Matrix<double, 15, 3> pht = p_.middleCols<3>(kVel);
-  Eigen::Matrix3d s = p_.block<3, 3>(kVel, kVel);
-  s.diagonal().array() += sv * sv;
-  const Eigen::Matrix<double, 3, 15> kt = s.llt().solve(pht.transpose());
-  const Vector15 dx = kt.transpose() * (-v_estimated);
+template <int M>
+ErrorStateFilter::Vector ErrorStateFilter::update(const Eigen::Matrix<double, kStates, M>& pht,
+                                                  const Eigen::Matrix<double, M, M>& s,
+                                                  const Eigen::Matrix<double, M, 1>& innovation) {
+  const Eigen::Matrix<double, M, kStates> kt = s.llt().solve(pht.transpose());
+  const Vector dx = kt.transpose() * innovation;
   p_.noalias() -= kt.transpose() * pht.transpose();
   p_ = 0.5 * (p_ + p_.transpose()).eval();
   return dx;
 }
 
-ErrorStateFilter::Vector15 ErrorStateFilter::zero_velocity_and_rate_update(
-    const Eigen::Vector3d& v_estimated, const Eigen::Vector3d& gyro_residual, double velocity_sigma_mps) {
-  const double sv = velocity_sigma_mps > 0 ? velocity_sigma_mps : params_.zupt_noise_mps;
-  // H = [0 I 0 0 0; 0 0 0 0 I]; z = [-v; w_measured - b_estimated] (the residual rate is the
-  // gyro bias error when the foot does not turn).
-  Eigen::Matrix<double, 15, 6> pht;
-  pht.leftCols<3>() = p_.middleCols<3>(kVel);
-  pht.rightCols<3>() = p_.middleCols<3>(kGyroBias);
-  Eigen::Matrix<double, 6, 6> s;
-  s.topLeftCorner<3, 3>() = p_.block<3, 3>(kVel, kVel);
-  s.topRightCorner<3, 3>() = p_.block<3, 3>(kVel, kGyroBias);
-  s.bottomLeftCorner<3, 3>() = p_.block<3, 3>(kGyroBias, kVel);
-  s.bottomRightCorner<3, 3>() = p_.block<3, 3>(kGyroBias, kGyroBias);
-  const double rv = sv * sv;
-  const double rw = params_.zaru_noise_rad_s * params_.zaru_noise_rad_s;
-  s.diagonal() += (Eigen::Matrix<double, 6, 1>() << rv, rv, rv, rw, rw, rw).finished();
-  Eigen::Matrix<double, 6, 1> z;
-  z << -v_estimated, gyro_residual;
-  const Eigen::Matrix<double, 6, 15> kt = s.llt().solve(pht.transpose());
-  const Vector15 dx = kt.transpose() * z;
-  p_.noalias() -= kt.transpose() * pht.transpose();
-  p_ = 0.5 * (p_ + p_.transpose()).eval();
-  return dx;
+ErrorStateFilter::Vector ErrorStateFilter::rolling_contact_update(const Eigen::Vector3d& v_estimated,
+                                                                  const Eigen::Vector3d& roll,
+                                                                  double rolling_height_m,
+                                                                  const Eigen::Vector3d& sigma_mps) {
+  // z = 0 - (v - h roll); H = [0 I 0 0 0 -roll]: P H^T is a block column of P less the height
+  // column times roll^T, and H P H^T follows from it.
+  Eigen::Matrix<double, kStates, 3> pht = p_.middleCols<3>(kVel);
+  pht.noalias() -= p_.col(kRollingHeight) * roll.transpose();
+  Eigen::Matrix3d s = pht.middleRows<3>(kVel);
+  s.noalias() -= roll * pht.row(kRollingHeight);
+  s.diagonal() += sigma_mps.cwiseAbs2();
+  return update<3>(pht, s, rolling_height_m * roll - v_estimated);
+}
+
+ErrorStateFilter::Vector ErrorStateFilter::zero_yaw_rate_update(double mean_yaw_rate_residual,
+                                                                const Eigen::Vector3d& up_body, double sigma_rad_s) {
+  // z = up_b . mean(w - b) is the vertical part of the bias error: H = [0 .. up_b^T on the
+  // gyro bias .. 0].
+  const Eigen::Matrix<double, kStates, 1> pht = p_.middleCols<3>(kGyroBias) * up_body;
+  Eigen::Matrix<double, 1, 1> s;
+  s(0, 0) = up_body.dot(pht.segment<3>(kGyroBias)) + sigma_rad_s * sigma_rad_s;
+  Eigen::Matrix<double, 1, 1> z;
+  z(0, 0) = mean_yaw_rate_residual;
+  return update<1>(pht, s, z);
 }
 
 }  // namespace pdrnav

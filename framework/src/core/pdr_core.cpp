@@ -27,13 +27,17 @@ double compass_of(double yaw_enu) {
 PdrCore::PdrCore(const PdrParameters& params)
     : params_(params),
       clock_(params.timing),
-      alignment_(params.alignment, params.filter.gravity_mps2 > 0 ? params.filter.gravity_mps2 : 9.80665),
+      alignment_(params.alignment, params.detector, params.filter,
+                 params.filter.gravity_mps2 > 0 ? params.filter.gravity_mps2 : 9.80665),
       filter_(params.filter) {}
 
 PdrStats PdrCore::stats() const {
   PdrStats s = stats_;
   s.timing = clock_.stats();
   s.alignment_restarts = alignment_.restarts();
+  const double var = filter_.covariance()(ErrorStateFilter::kRollingHeight, ErrorStateFilter::kRollingHeight);
+  s.rolling_height_m = aligned_ ? rolling_height_ : params_.filter.rolling_height_m;
+  s.rolling_height_sigma_m = aligned_ ? std::sqrt(std::max(var, 0.0)) : params_.filter.rolling_height_sigma_m;
   return s;
 }
 
@@ -45,11 +49,13 @@ void PdrCore::start(const AlignmentResult& a) {
   NavState s0;
   s0.q_nb = a.q_nb;
   ins_.reset(s0);
-  gyro_bias_ = a.gyro_bias;
+  gyro_bias_.setZero();  // learnt in the rests (initial_alignment.hpp)
   accel_bias_.setZero();
+  rolling_height_ = params_.filter.rolling_height_m;
   const auto& f = params_.filter;
-  filter_.reset(f.initial_tilt_sigma_rad, f.initial_heading_sigma_rad, f.initial_accel_bias_sigma_mps2,
+  filter_.reset(a.tilt_sigma_rad, f.initial_heading_sigma_rad, f.initial_accel_bias_sigma_mps2,
                 f.initial_gyro_bias_sigma_rad_s);
+  stats_.aligned_in_motion = a.in_motion;
   clock_.set_nominal_dt(a.nominal_dt_s);
   const double rate = a.nominal_dt_s > 0 ? 1.0 / a.nominal_dt_s : 100.0;
   detector_.emplace(params_.detector, rate, g);
@@ -61,21 +67,25 @@ void PdrCore::start(const AlignmentResult& a) {
   pushed_ = 0;
   nav_t_ = a.t_end;
   last_yaw_enu_ = yaw_enu_of(a.q_nb);
+  // Integration starts from the last still sample: the foot at rest, level as aligned.
+  prev_gyro_.setZero();
+  prev_accel_ = a.q_nb.conjugate() * Eigen::Vector3d(0.0, 0.0, a.gravity_mps2);
 }
 
 bool PdrCore::push(const ImuSample& sample) {
   ++stats_.samples_in;
   const double dt = clock_.step(sample);
   if (dt < 0) return false;
-  if (!aligned_) {
-    if (alignment_.push(sample)) {
-      const AlignmentResult a = alignment_.result();
-      start(a);
-      prev_gyro_ = sample.gyro - gyro_bias_;
-      prev_accel_ = sample.accel;
-    }
-    return false;
-  }
+  if (aligned_) return navigate(sample, dt);
+  if (!alignment_.push(sample, dt)) return false;
+  const AlignmentResult& a = alignment_.result();
+  start(a);
+  bool closed = false;
+  for (const auto& p : a.pending) closed |= navigate(p.sample, p.dt);
+  return closed;
+}
+
+bool PdrCore::navigate(const ImuSample& sample, double dt) {
   const std::size_t slot = pushed_ % window_;
   ring_[slot] = Pending{sample, dt};
   ring_gyro_[slot] = ring_gyro_[slot + window_] = sample.gyro - gyro_bias_;
@@ -86,8 +96,12 @@ bool PdrCore::push(const ImuSample& sample) {
   decision_ = detector_->decide(detector_->statistic(&ring_gyro_[first], &ring_accel_[first], 1));
   still_run_ = decision_.still ? still_run_ + 1 : 0;
   if (decision_.still && !in_stance_ && still_run_ < override_run_) decision_.still = velocity_consistent_with_rest();
+  bool closed = false;
+  // The first window's older half is never a window centre: it takes the first decision.
+  if (pushed_ == static_cast<std::uint64_t>(window_))
+    for (int i = 0; i < window_ / 2; ++i) closed |= process(ring_[i], decision_.still);
   const std::size_t centre = (first + window_ / 2) % window_;
-  return process(ring_[centre], decision_.still);
+  return process(ring_[centre], decision_.still) || closed;
 }
 
 bool PdrCore::finish() {
@@ -100,7 +114,7 @@ bool PdrCore::finish() {
   for (std::uint64_t i = pushed_ - undecided; i < pushed_; ++i) {
     closed |= process(ring_[i % window_], decision_.still);
   }
-  if (in_stance_) closed |= close_stance();
+  if (in_stance_) closed |= close_stance(false);
   pushed_ = 0;
   return closed;
 }
@@ -114,7 +128,7 @@ bool PdrCore::velocity_consistent_with_rest() const {
   return v.dot(s.llt().solve(v)) <= gate;
 }
 
-void PdrCore::apply(const ErrorStateFilter::Vector15& dx, bool standing) {
+void PdrCore::apply(const ErrorStateFilter::Vector& dx, bool standing) {
   using F = ErrorStateFilter;
   const Eigen::Vector3d p0 = ins_.state().p;
   const double yaw0 = standing ? yaw_enu_of(ins_.state().q_nb) : 0.0;
@@ -125,6 +139,7 @@ void PdrCore::apply(const ErrorStateFilter::Vector15& dx, bool standing) {
   }
   accel_bias_ += dx.segment<3>(F::kAccelBias);
   gyro_bias_ += dx.segment<3>(F::kGyroBias);
+  rolling_height_ += dx(F::kRollingHeight);
 }
 
 void PdrCore::inflate_for_clipping(const Pending& p) {
@@ -148,7 +163,18 @@ void PdrCore::inflate_for_clipping(const Pending& p) {
   if (any) ++stats_.saturated_samples;
 }
 
+void PdrCore::record_stride_samples(bool on, std::size_t max_samples) {
+  record_ = on;
+  record_max_ = max_samples;
+  if (on) stride_.reserve(std::min<std::size_t>(max_samples, 4096));
+}
+
 bool PdrCore::process(const Pending& p, bool still) {
+  if (split_pending_) {
+    stride_.erase(stride_.begin(), stride_.begin() + stride_split_);
+    stride_split_ = 0;
+    split_pending_ = false;
+  }
   const Eigen::Vector3d gyro = p.s.gyro - gyro_bias_;
   const Eigen::Vector3d accel = p.s.accel - accel_bias_;
   bool closed = false;
@@ -166,22 +192,60 @@ bool PdrCore::process(const Pending& p, bool still) {
     ++stats_.still_samples;
     const auto& f = params_.filter;
     const double w = gyro.norm();
-    const double sv = f.zupt_noise_mps + f.zupt_lever_arm_m * w;
+    // The rolling contact: the foot rolls over its sole, so the sensor moves at h (w_y, -w_x)
+    // (error_state_filter.hpp). What that leaves out grows with |w| (the lever arm), and with
+    // any acceleration: a foot that accelerates by | |f| - g | is not just rolling, and within
+    // the detector's window it can gain that times the window of velocity.
+    const Eigen::Vector3d w_world = ins_.rotation() * gyro;
+    const Eigen::Vector3d roll(w_world.y(), -w_world.x(), 0.0);
+    const double accel_dev = std::abs(accel.norm() - ins_.gravity());
+    const Eigen::Vector3d sv =
+        Eigen::Vector3d::Constant(f.zupt_noise_mps + f.zupt_lever_arm_m * w + params_.detector.window_s * accel_dev);
     const bool rest = stats_.footfalls == 0 || (in_stance_ && p.s.t - stance_t0_ >= f.zaru_min_stance_s);
-    const bool zaru = f.zaru && rest;
     // While a walker stands (after the first footfall), every correction fixes drift that
     // happened before: the foot does not move. Counted apart, see Footfall::rest_*.
     const bool standing = rest && stats_.footfalls > 0;
-    if (zaru && w < f.zaru_max_rate_rad_s) {
-      apply(filter_.zero_velocity_and_rate_update(ins_.state().v, gyro, sv), standing);
+    apply(filter_.rolling_contact_update(ins_.state().v, roll, rolling_height_, sv), standing);
+    if (f.zaru && rest) {
+      accumulate_rest_rate(p, gyro, standing);
     } else {
-      apply(filter_.zero_velocity_update(ins_.state().v, sv), standing);
+      rest_block_ = RestRateBlock{};
     }
     accumulate_stance(p, gyro, accel);
-  } else if (in_stance_) {
-    closed = close_stance();
+    record(p, true);
+  } else {
+    rest_block_ = RestRateBlock{};
+    record(p, false);
+    if (in_stance_) closed = close_stance(true);
   }
   return closed;
+}
+
+void PdrCore::record(const Pending& p, bool still) {
+  if (!record_) return;
+  if (stride_.size() >= record_max_) {
+    ++samples_not_recorded_;
+    return;
+  }
+  stride_.push_back(NavigatedSample{p.s, ins_.state().q_nb, still});
+}
+
+void PdrCore::accumulate_rest_rate(const Pending& p, const Eigen::Vector3d& gyro, bool standing) {
+  // Only the vertical rate: a tilting creep shows in the accelerometers, so the ZUPT's tilt
+  // coupling already tells it from bias; a turn about the vertical shows nowhere else.
+  const Eigen::Vector3d up_body = ins_.rotation().row(2).transpose();
+  const double w_up = up_body.dot(gyro);
+  RestRateBlock& b = rest_block_;
+  if (b.n == 0) b.t0 = p.s.t;
+  ++b.n;
+  b.sum += w_up;
+  b.sum_sq += w_up * w_up;
+  const auto& f = params_.filter;
+  if (p.s.t - b.t0 < f.zaru_block_s) return;
+  const double mean = b.sum / b.n;
+  const double scatter = std::sqrt(std::max(0.0, b.sum_sq / b.n - mean * mean) / b.n);
+  apply(filter_.zero_yaw_rate_update(mean, up_body, std::max(f.zaru_noise_rad_s, scatter)), standing);
+  b = RestRateBlock{};
 }
 
 void PdrCore::accumulate_stance(const Pending& p, const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel) {
@@ -205,9 +269,14 @@ void PdrCore::accumulate_stance(const Pending& p, const Eigen::Vector3d& gyro, c
   stance_end_ = ins_.state();
 }
 
-bool PdrCore::close_stance() {
+bool PdrCore::close_stance(bool next_stride) {
   in_stance_ = false;
   if (stance_t1_ - stance_t0_ < params_.detector.min_stance_s) return false;
+  if (record_) {
+    // The sample that ended the stance was already recorded: it opens the next stride.
+    stride_split_ = stride_.size() - (next_stride && !stride_.empty() && !stride_.back().stance ? 1 : 0);
+    split_pending_ = true;
+  }
 
   Footfall& ff = footfall_;
   const Eigen::Vector3d previous_position = have_footfall_ ? ff.position : Eigen::Vector3d::Zero();
@@ -236,6 +305,7 @@ bool PdrCore::close_stance() {
   ff.heading_variance = p(ErrorStateFilter::kAtt + 2, ErrorStateFilter::kAtt + 2);
   ff.gyro_bias = gyro_bias_;
   ff.accel_bias = accel_bias_;
+  ff.rolling_height_m = rolling_height_;
   ff.rest_position_correction = rest_position_correction_;
   ff.rest_heading_correction_rad = rest_heading_correction_;
   rest_position_correction_.setZero();

@@ -11,13 +11,33 @@ constexpr int kBlocks = 16;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
+int shoe_window_samples(double window_s, double sample_rate_hz) {
+  return std::max(3, static_cast<int>(std::lround(window_s * sample_rate_hz)) | 1);
+}
+
+double shoe_statistic(const Eigen::Vector3d* gyro, const Eigen::Vector3d* accel, int n, int stride,
+                      double gravity_mps2, const DetectorParameters& params) {
+  // sum |a_k - g u|^2 = sum |a_k|^2 - 2 g |sum a_k| + W g^2 with u = mean(a)/|mean(a)|.
+  Eigen::Vector3d sum_a = Eigen::Vector3d::Zero();
+  double sum_a2 = 0.0, sum_w2 = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d& a = accel[k * stride];
+    sum_a += a;
+    sum_a2 += a.squaredNorm();
+    sum_w2 += gyro[k * stride].squaredNorm();
+  }
+  const double g = gravity_mps2;
+  const double acc = sum_a2 - 2.0 * g * sum_a.norm() + n * g * g;
+  const double inv_var_a = 1.0 / (params.sigma_accel_mps2 * params.sigma_accel_mps2);
+  const double inv_var_w = 1.0 / (params.sigma_gyro_rad_s * params.sigma_gyro_rad_s);
+  return (std::max(acc, 0.0) * inv_var_a + sum_w2 * inv_var_w) / n;
+}
+
 ZeroVelocityDetector::ZeroVelocityDetector(const DetectorParameters& params, double sample_rate_hz,
                                            double gravity_mps2)
     : params_(params),
-      window_(std::max(3, static_cast<int>(std::lround(params.window_s * sample_rate_hz)) | 1)),
+      window_(shoe_window_samples(params.window_s, sample_rate_hz)),
       gravity_(gravity_mps2),
-      inv_var_a_(1.0 / (params.sigma_accel_mps2 * params.sigma_accel_mps2)),
-      inv_var_w_(1.0 / (params.sigma_gyro_rad_s * params.sigma_gyro_rad_s)),
       log_base_(std::log10(params.threshold)),
       log_max_(std::log10(std::max(params.threshold, params.adaptive_max_threshold))),
       block_samples_(std::max(1, static_cast<int>(std::lround(params.adaptive_horizon_s * sample_rate_hz / kBlocks)))),
@@ -29,17 +49,7 @@ ZeroVelocityDetector::ZeroVelocityDetector(const DetectorParameters& params, dou
       hist_max_(-kInf) {}
 
 double ZeroVelocityDetector::statistic(const Eigen::Vector3d* gyro, const Eigen::Vector3d* accel, int stride) const {
-  // sum |a_k - g u|^2 = sum |a_k|^2 - 2 g |sum a_k| + W g^2 with u = mean(a)/|mean(a)|.
-  Eigen::Vector3d sum_a = Eigen::Vector3d::Zero();
-  double sum_a2 = 0.0, sum_w2 = 0.0;
-  for (int k = 0; k < window_; ++k) {
-    const Eigen::Vector3d& a = accel[k * stride];
-    sum_a += a;
-    sum_a2 += a.squaredNorm();
-    sum_w2 += gyro[k * stride].squaredNorm();
-  }
-  const double acc = sum_a2 - 2.0 * gravity_ * sum_a.norm() + window_ * gravity_ * gravity_;
-  return (std::max(acc, 0.0) * inv_var_a_ + sum_w2 * inv_var_w_) / window_;
+  return shoe_statistic(gyro, accel, window_, stride, gravity_, params_);
 }
 
 void ZeroVelocityDetector::update_memory(double log_t) {

@@ -44,6 +44,23 @@ std::string row(const std::string& metric, double metres, double percent) {
 
 std::string header() { return row("metric", "metres", "% of distance"); }
 
+// The stride figures, two lines.
+std::string stride_lines(const StrideMetrics& m) {
+  return "strides: length ratio (median, track / truth) " + fixed(m.stride_ratio_median, 4) + ", similarity scale " +
+         fixed(m.similarity_scale, 4) + " over " + std::to_string(m.ratio_strides) + " strides\n" +
+         "stride heading error: mean " + fixed(m.heading_mean_deg, 2) + " deg, RMS " + fixed(m.heading_rms_deg, 2) +
+         " deg, max " + fixed(m.heading_max_deg, 2) + " deg\n";
+}
+
+void stride_fields(JsonWriter& w, const StrideMetrics& m) {
+  w.field("stride_ratio", m.stride_ratio_median)
+      .field("similarity_scale", m.similarity_scale)
+      .field("scored_strides", m.ratio_strides)
+      .field("stride_heading_mean_deg", m.heading_mean_deg)
+      .field("stride_heading_rms_deg", m.heading_rms_deg)
+      .field("stride_heading_max_deg", m.heading_max_deg);
+}
+
 // Per-context table: the name left-aligned, then right-aligned numeric columns.
 constexpr std::size_t kContextWidth = 12;
 constexpr std::size_t kCellWidth = 10;
@@ -80,6 +97,7 @@ std::string format_table(const GcpScore& s) {
   out += row("mean error", s.mean_m, s.mean_pct);
   out += row("max error", s.max_m, s.max_pct);
   out += row("final error", s.final_m, s.final_pct);
+  out += stride_lines(s.stride_stats);
   return out;
 }
 
@@ -132,6 +150,7 @@ std::string format_table(const TruthScore& s, std::optional<std::uint64_t> seed)
   out += "heading error: mean " + fixed(s.heading_mean_deg, 2) + " deg, mean |e| " +
          fixed(s.heading_mean_abs_deg, 2) + " deg, RMS " + fixed(s.heading_rms_deg, 2) +
          " deg, max " + fixed(s.heading_max_deg, 2) + " deg\n";
+  out += stride_lines(s.stride_stats);
   out += context_row("context", {"footfalls", "distance_m", "mean_m", "max_m", "drift_%",
                                  "|hdg|_deg"});
   for (const auto& c : s.contexts) {
@@ -161,8 +180,9 @@ std::string to_json(const GcpScore& s) {
       .field("final_pct", s.final_pct)
       .field("mirrored", s.mirrored)
       .field("rotation_deg", s.rotation_deg)
-      .field("anchor_stride", s.anchor_stride)
-      .end_object();
+      .field("anchor_stride", s.anchor_stride);
+  stride_fields(w, s.stride_stats);
+  w.end_object();
   return w.str();
 }
 
@@ -202,8 +222,9 @@ std::string to_json(const TruthScore& s, std::optional<std::uint64_t> seed,
       .field("heading_mean_deg", s.heading_mean_deg)
       .field("heading_mean_abs_deg", s.heading_mean_abs_deg)
       .field("heading_rms_deg", s.heading_rms_deg)
-      .field("heading_max_deg", s.heading_max_deg)
-      .field("aligned", s.aligned)
+      .field("heading_max_deg", s.heading_max_deg);
+  stride_fields(w, s.stride_stats);
+  w.field("aligned", s.aligned)
       .field("rotation_deg", s.rotation_deg);
   w.key("anchor_footfall");
   if (s.aligned) {

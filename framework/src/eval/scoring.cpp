@@ -156,6 +156,14 @@ GcpScore score_gcp(const std::vector<TrackRow>& track, const std::vector<GcpStri
   }
   score.mean_m = best.mean;
   score.final_m = best.err.back();
+  std::vector<StridePoint> pts;
+  double path = 0.0;
+  for (std::size_t i = 0; i < score.per_stride.size(); ++i) {
+    const StrideResult& r = score.per_stride[i];
+    if (i > 0) path += std::hypot(truth[i].x - truth[i - 1].x, truth[i].y - truth[i - 1].y);
+    pts.push_back({r.t, r.track_x, r.track_y, r.truth_x, r.truth_y, path, !r.missed});
+  }
+  score.stride_stats = stride_metrics(pts);
   score.mean_pct = pct(score.mean_m, score.distance_m);
   score.max_pct = pct(score.max_m, score.distance_m);
   score.final_pct = pct(score.final_m, score.distance_m);

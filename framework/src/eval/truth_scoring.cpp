@@ -196,6 +196,10 @@ TruthScore score_truth(const std::vector<TrackRow>& track,
     cs.drift_pct = pct(cs.drift_m, cs.distance_m);
   }
 
+  std::vector<StridePoint> pts;
+  for (const auto& r : score.per_footfall) pts.push_back({r.t, r.track_x, r.track_y, r.truth_x, r.truth_y, r.path_m, true});
+  score.stride_stats = stride_metrics(pts);
+
   match_footfalls(track, truth_footfalls, options.match_tolerance_s, score);
   return score;
 }

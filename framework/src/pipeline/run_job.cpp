@@ -18,7 +18,7 @@
 namespace pdrnav {
 
 namespace {
-// Raw samples handed to the aids per stride; a stride longer than this (a minute at 1 kHz)
+// Samples handed to the aids per stride; a stride longer than this (a minute at 1 kHz)
 // passes only its first samples, which are counted.
 constexpr std::size_t kMaxStrideSamples = 65536;
 
@@ -88,19 +88,14 @@ RunSummary run_pipeline(const RunRequest& request) {
   // Asked for, it is written even without aids (then the header alone says there were none).
   if (!request.aid_log.empty()) aid_log = std::make_unique<AidLogWriter>(request.aid_log);
 
-  std::vector<ImuSample> stride;  // raw samples since the previous footfall, for the aids
-  if (fusion) stride.reserve(4096);
+  if (fusion) core.record_stride_samples(true, kMaxStrideSamples);
   auto emit = [&](const Footfall& f) {
     const TrackPoint* p = nullptr;
     if (fusion) {
-      // The core lags the input by half a detector window: samples after the footfall
-      // already belong to the next stride.
-      const auto cut = std::find_if(stride.begin(), stride.end(), [&f](const ImuSample& x) { return x.t > f.t; });
-      const FusedHeading& h = fusion->on_footfall(f, std::span<const ImuSample>(stride.data(), cut - stride.begin()));
+      const FusedHeading& h = fusion->on_footfall(f, core.footfall_samples());
       summary.context_switches += h.switched;
       summary.aided_footfalls += h.source != "pdr";
       p = &track.add(f, h.correction_rad, h.variance_rad2, h.source, h.context, h.absolute);
-      stride.erase(stride.begin(), cut);
       const auto& active = fusion->contexts().active_instances();
       for (std::size_t i = 0; i < fusion->aids().size(); ++i) {
         const HeadingOutput& o = fusion->last_outputs()[i];
@@ -129,13 +124,6 @@ RunSummary run_pipeline(const RunRequest& request) {
     }
     last_t = s.t;
     ++n;
-    if (fusion) {
-      if (stride.size() < kMaxStrideSamples) {
-        stride.push_back(s);
-      } else {
-        ++summary.samples_not_passed;
-      }
-    }
     if (core.push(s)) emit(core.footfall());
     if (request.progress && (n & 0xFFFF) == 0) request.progress(static_cast<double>(reader.bytes_consumed()) / total);
   }
@@ -148,6 +136,7 @@ RunSummary run_pipeline(const RunRequest& request) {
   summary.rows_skipped = reader.stats().rows_skipped;
   summary.first_skip_reason = reader.stats().first_skip_reason;
   summary.pdr = core.stats();
+  summary.samples_not_passed = core.samples_not_recorded();
   summary.footfalls = summary.pdr.footfalls;
   summary.distance_m = track.distance_m();
   summary.duration_s = last_t - first_t;

@@ -9,7 +9,11 @@ namespace pdrnav::sim {
 namespace {
 
 constexpr double kG = 9.80665;
-constexpr double kPivotS = 0.4;  // longest pivot in a stance, s
+// Rocker end rates, as multiples of the rocker's mean rate: the foot leaves the ground with its
+// heel still rising, and lands already rolling down (the foot slap), so neither end of a
+// stance is at rest.
+constexpr double kToeOffRateGain = 1.0;
+constexpr double kHeelStrikeRateGain = 1.0;
 
 // A profile value and its first two derivatives with respect to its argument.
 struct D2 {
@@ -43,12 +47,6 @@ D2 windowed(F profile, double u, double a, double b) {
 
 D2 lerp(double a, double b, const D2& s) { return {a + (b - a) * s.f, (b - a) * s.d, (b - a) * s.dd}; }
 
-void add(D2& acc, const D2& x, double scale = 1.0) {
-  acc.f += scale * x.f;
-  acc.d += scale * x.d;
-  acc.dd += scale * x.dd;
-}
-
 Eigen::Matrix3d rot_x(double a) {
   Eigen::Matrix3d r;
   r << 1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a);
@@ -59,6 +57,28 @@ Eigen::Matrix3d rot_y(double a) {
   r << std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a);
   return r;
 }
+// Quintic Hermite on [0, T]: takes (f0, d0, dd0) at 0 to (f1, d1, dd1) at T; C2 wherever
+// two pieces share their end values. Evaluated at s in [0, T], derivatives in s.
+template <typename V>
+struct Quintic {
+  V c0, c1, c2, c3, c4, c5;
+  Quintic(const V& f0, const V& d0, const V& dd0, const V& f1, const V& d1, const V& dd1, double T) {
+    const V e = f1 - f0 - d0 * T - dd0 * (0.5 * T * T);
+    const V ed = d1 - d0 - dd0 * T;
+    const V edd = dd1 - dd0;
+    const double T2 = T * T, T3 = T2 * T;
+    c0 = f0;
+    c1 = d0;
+    c2 = dd0 * 0.5;
+    c3 = (e * 10.0 - ed * (4.0 * T) + edd * (0.5 * T2)) / T3;
+    c4 = (e * -15.0 + ed * (7.0 * T) - edd * T2) / (T3 * T);
+    c5 = (e * 6.0 - ed * (3.0 * T) + edd * (0.5 * T2)) / (T3 * T2);
+  }
+  V f(double s) const { return c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5)))); }
+  V d(double s) const { return c1 + s * (c2 * 2.0 + s * (c3 * 3.0 + s * (c4 * 4.0 + s * c5 * 5.0))); }
+  V dd(double s) const { return c2 * 2.0 + s * (c3 * 6.0 + s * (c4 * 12.0 + s * c5 * 20.0)); }
+};
+
 Eigen::Matrix3d rot_z(double a) {
   Eigen::Matrix3d r;
   r << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
@@ -80,52 +100,143 @@ void attitude(FootState& s, double yaw, double dyaw, double pitch, double dpitch
 FootTrajectory::FootTrajectory(std::vector<Footstep> steps, const GaitParameters& gait)
     : steps_(std::move(steps)), gait_(gait) {}
 
+namespace {
+
+// Pitch of a rocker, u seconds into it. Each rocker has a fast part (the slap after heel
+// strike, the push before toe-off) and a slow part next to foot-flat, where the foot still
+// rolls at up to midstance_roll_rad_s (a real foot is never still for long in a stride):
+//   heel rocker:     landing pitch (already rolling down) -fast-> slow roll -slow-> flat, at rest;
+//   forefoot rocker: flat, at rest -slow-> slow roll -fast-> lift-off pitch and rate.
+D2 rocker_pitch(const Footstep& f, const GaitParameters& g, double u, bool heel) {
+  const double T = heel ? f.heel_rocker_s : f.forefoot_rocker_s;
+  const double ts = g.midstance_roll_fraction * T, tf = T - ts;  // slow and fast parts
+  const double wm = g.midstance_roll_rad_s;
+  const double end = heel ? f.land_pitch : f.lift_pitch;
+  const double slow = std::copysign(std::min(0.5 * wm * ts, 0.5 * std::abs(end - f.pitch)), end - f.pitch);
+  const double mid = f.pitch + slow;  // pitch where the slow part meets the fast part
+  const double rate = ts > 0.0 ? 2.0 * std::abs(slow) / ts * (heel ? -1.0 : 1.0) * (end < f.pitch ? -1.0 : 1.0) : 0.0;
+  auto eval = [](const Quintic<double>& q, double x) { return D2{q.f(x), q.d(x), q.dd(x)}; };
+  if (heel) {
+    const double w0 = kHeelStrikeRateGain * (f.pitch - f.land_pitch) / T;
+    if (u < tf) return eval(Quintic<double>(f.land_pitch, w0, 0.0, mid, rate, 0.0, tf), u);
+    return eval(Quintic<double>(mid, rate, 0.0, f.pitch, 0.0, 0.0, ts), u - tf);
+  }
+  if (u < ts) return eval(Quintic<double>(f.pitch, 0.0, 0.0, mid, rate, 0.0, ts), u);
+  const double w1 = kToeOffRateGain * (f.lift_pitch - f.pitch) / T;
+  return eval(Quintic<double>(mid, rate, 0.0, f.lift_pitch, w1, 0.0, tf), u - ts);
+}
+
+}  // namespace
+
+FootState FootTrajectory::rocker(const Footstep& f, double t, bool heel) const {
+  // The foot rolls without slipping over its roll-over arc (radius rho, centre C fixed in the
+  // foot): C moves parallel to the floor by rho times the pitch change, and the sensor sits at
+  // r from C (body), so p = C + R r, v = C' + R (w x r), a = C'' + R (w' x r + w x (w x r)).
+  // The forefoot rocker also carries the stance's share of a corner, turned on the ball of
+  // the foot (yaw about the vertical through C).
+  FootState s;
+  const double rho = gait_.rollover_radius_m;
+  const Eigen::Vector3d r(gait_.sensor_ahead_m, 0.0, gait_.sensor_height_m - rho);
+  const double u = heel ? t - f.t_land : t - f.t_heel_off();
+  const D2 q = rocker_pitch(f, gait_, u, heel);
+  const double th = q.f, dth = q.d, ddth = q.dd;
+  const D2 y = heel ? D2{f.yaw_land, 0.0, 0.0}
+                    : lerp(f.yaw_land, f.yaw_lift, windowed(smoothstep, u, 0.0, f.forefoot_rocker_s));
+  attitude(s, y.f, y.d, th, dth, 0.0, 0.0);
+  const double st = std::sin(th), ct = std::cos(th);
+  const Eigen::Vector3d w(-st * y.d, dth, ct * y.d);
+  const Eigen::Vector3d dw(-ct * dth * y.d - st * y.dd, ddth, -st * dth * y.d + ct * y.dd);
+  // Arc centre: where it is at foot-flat (yaw_land, flat pitch), plus the roll along the floor.
+  const Eigen::Vector3d c_flat = f.p - rot_z(f.yaw_land) * rot_y(f.pitch) * r;
+  const double cs = std::cos(f.pitch), ss = std::sin(f.pitch);
+  const double cy = std::cos(y.f), sy = std::sin(y.f);
+  const Eigen::Vector3d e(cs * cy, cs * sy, -ss), e1(-cs * sy, cs * cy, 0.0), e2(-cs * cy, -cs * sy, 0.0);
+  const double g = th - f.pitch;
+  const Eigen::Vector3d c = c_flat + rho * g * e;
+  const Eigen::Vector3d dc = rho * (dth * e + g * y.d * e1);
+  const Eigen::Vector3d ddc = rho * (ddth * e + (2.0 * dth * y.d + g * y.dd) * e1 + g * y.d * y.d * e2);
+  s.p = c + s.r_nb * r;
+  s.v = dc + s.r_nb * w.cross(r);
+  s.a = ddc + s.r_nb * (dw.cross(r) + w.cross(w.cross(r)));
+  s.stance = false;
+  return s;
+}
+
 FootState FootTrajectory::evaluate(double t) {
   if (t < steps_[k_].t_land) k_ = 0;  // moved backwards: restart the cursor
   while (k_ + 1 < steps_.size() && t >= steps_[k_ + 1].t_land) ++k_;
   const Footstep& A = steps_[k_];
-  FootState s;
-  s.footstep = k_;
-  s.context = A.context;
   if (t <= A.t_lift || k_ + 1 == steps_.size()) {
-    s.stance = true;
-    s.p = A.p;
-    // A pivot happens just before push-off, not spread over a long rest (which a ZARU would
-    // rightly take for a still foot).
-    const double len = std::min(A.t_lift - A.t_land, kPivotS);
-    const double t0 = A.t_lift - len;
-    const D2 y = lerp(A.yaw_land, A.yaw_lift, smoothstep(len > 0 ? (t - t0) / len : 1.0));
-    attitude(s, y.f, len > 0 ? y.d / len : 0.0, A.pitch, 0.0, 0.0, 0.0);
+    FootState s;
+    if (A.heel_rocker_s > 0.0 && t < A.t_flat()) {
+      s = rocker(A, t, true);
+    } else if (A.forefoot_rocker_s > 0.0 && t > A.t_heel_off()) {
+      s = rocker(A, t, false);
+    } else {
+      // Foot flat, with a small wobble of the foot on the floor: a rocking about the sole's
+      // contact below the sensor (pitch, and half as much roll), so the sensor moves a little
+      // as a rolling foot does. Without wobble it is exactly still.
+      s.stance = true;
+      s.p = A.p;
+      const double t_flat = A.t_flat(), t_off = A.t_heel_off();
+      if (gait_.stance_wobble_rad_s > 0.0 && t_off > t_flat) {
+        const double w = 2.0 * std::numbers::pi * gait_.stance_wobble_hz, amp = gait_.stance_wobble_rad_s / w;
+        const D2 win = windowed(bump, t, t_flat, t_off);
+        const double tt = t - t_flat, sn = std::sin(w * tt), cs = std::cos(w * tt);
+        const D2 th = {amp * win.f * sn, amp * (win.d * sn + win.f * w * cs),
+                       amp * (win.dd * sn + 2.0 * win.d * w * cs - win.f * w * w * sn)};
+        const D2 ph = {0.5 * th.f, 0.5 * th.d, 0.5 * th.dd};
+        attitude(s, A.yaw_land, 0.0, A.pitch + th.f, th.d, ph.f, ph.d);
+        // R = Rz Ry(theta) Rx(phi): w = (phi', theta' cos phi, -theta' sin phi).
+        const double cph = std::cos(ph.f), sph = std::sin(ph.f);
+        const Eigen::Vector3d dw(ph.dd, th.dd * cph - th.d * ph.d * sph, -th.dd * sph - th.d * ph.d * cph);
+        const Eigen::Vector3d r(gait_.sensor_ahead_m, 0.0, gait_.sensor_height_m);  // from the contact
+        const Eigen::Vector3d c = A.p - rot_z(A.yaw_land) * rot_y(A.pitch) * r;
+        s.p = c + s.r_nb * r;
+        s.v = s.r_nb * s.omega_b.cross(r);
+        s.a = s.r_nb * (dw.cross(r) + s.omega_b.cross(s.omega_b.cross(r)));
+      } else {
+        attitude(s, A.yaw_land, 0.0, A.pitch, 0.0, 0.0, 0.0);
+      }
+    }
+    s.footstep = k_;
+    s.context = A.context;
     return s;
   }
   const Footstep& B = steps_[k_ + 1];
+  FootState s;
+  s.footstep = k_;
   s.stance = false;
   s.context = B.context;
   const double T = B.t_land - A.t_lift;
-  const double u = (t - A.t_lift) / T;
+  const double tau = t - A.t_lift;
+  const double u = tau / T;
   const double it = 1.0 / T, it2 = it * it;
 
-  // Position: chord progress, height profile and clearance, all in u.
+  // Position: from the toe-off state to the heel-strike state (quintic, so position, velocity
+  // and acceleration join the rockers), plus the stairs' early/late rise and the clearance.
+  const FootState off = A.forefoot_rocker_s > 0.0 ? rocker(A, A.t_lift, false) : FootState{A.p};
+  const FootState on = B.heel_rocker_s > 0.0 ? rocker(B, B.t_land, true) : FootState{B.p};
+  const Quintic<Eigen::Vector3d> path(off.p, off.v, off.a, on.p, on.v, on.a, T);
+  s.p = path.f(tau);
+  s.v = path.d(tau);
+  s.a = path.dd(tau);
   const D2 prog = smoothstep(u);
   const D2 rise = A.vertical > 0   ? windowed(smoothstep, u, 0.0, 0.7)
                   : A.vertical < 0 ? windowed(smoothstep, u, 0.3, 1.0)
                                    : prog;
   const D2 lift = bump(u);
+  const double dz = on.p.z() - off.p.z();
+  s.p.z() += dz * (rise.f - prog.f) + A.clearance_m * lift.f;
+  s.v.z() += (dz * (rise.d - prog.d) + A.clearance_m * lift.d) * it;
+  s.a.z() += (dz * (rise.dd - prog.dd) + A.clearance_m * lift.dd) * it2;
   const Eigen::Vector3d d = B.p - A.p;
-  for (int i = 0; i < 2; ++i) {
-    s.p[i] = A.p[i] + d[i] * prog.f;
-    s.v[i] = d[i] * prog.d * it;
-    s.a[i] = d[i] * prog.dd * it2;
-  }
-  s.p.z() = A.p.z() + d.z() * rise.f + A.clearance_m * lift.f;
-  s.v.z() = (d.z() * rise.d + A.clearance_m * lift.d) * it;
-  s.a.z() = (d.z() * rise.dd + A.clearance_m * lift.dd) * it2;
 
   // Heel-strike burst: a windowed sinusoid in time (mostly vertical, some along the walk),
-  // ending foot_flat_s before the stance. Displacement amplitude a / (2 pi f)^2: < 1 mm.
+  // ending foot_flat_s before heel strike. Displacement amplitude a / (2 pi f)^2: < 1 mm.
   const double dur = std::min(gait_.heel_strike_s, 0.3 * T);
   const double t0 = T - std::min(gait_.foot_flat_s, 0.2 * T) - dur;
-  const double tb = (t - A.t_lift) - t0;
+  const double tb = tau - t0;
   if (gait_.heel_strike_g > 0.0 && tb > 0.0 && tb < dur) {
     const double w = 2.0 * std::numbers::pi * gait_.heel_strike_hz;
     const double amp = gait_.heel_strike_g * kG / (w * w);
@@ -142,13 +253,14 @@ FootState FootTrajectory::evaluate(double t) {
     s.a += amp * ddf * e;
   }
 
-  // Attitude.
+  // Attitude: yaw by the smoothstep, pitch from the toe-off pitch and rate to the heel-strike
+  // pitch and rate (quintic, joining the rockers), a small roll bump.
   const D2 yaw = lerp(A.yaw_lift, B.yaw_land, prog);
-  D2 pitch = lerp(A.pitch, B.pitch, prog);
-  add(pitch, windowed(bump, u, 0.0, 0.55), A.toe_off_rad);
-  add(pitch, windowed(bump, u, 0.45, 1.0), -A.heel_strike_rad);
+  const double w_off = A.forefoot_rocker_s > 0.0 ? rocker_pitch(A, gait_, A.forefoot_rocker_s, false).d : 0.0;
+  const double w_on = B.heel_rocker_s > 0.0 ? rocker_pitch(B, gait_, 0.0, true).d : 0.0;
+  const Quintic<double> pitch(A.lift_pitch, w_off, 0.0, B.land_pitch, w_on, 0.0, T);
   const D2 roll = {A.roll_rad * lift.f, A.roll_rad * lift.d, 0.0};
-  attitude(s, yaw.f, yaw.d * it, pitch.f, pitch.d * it, roll.f, roll.d * it);
+  attitude(s, yaw.f, yaw.d * it, pitch.f(tau), pitch.d(tau), roll.f, roll.d * it);
   return s;
 }
 

@@ -27,7 +27,8 @@ std::vector<Footstep> FootstepPlanner::plan(const Scenario& sc) {
   Footstep first;
   first.yaw_land = first.yaw_lift = sc.start_heading_rad;
   first.t_land = 0.0;
-  first.t_lift = g.start_still_s;
+  first.t_lift = g.start_still_s;  // standing flat from the start: no heel rocker
+  first.land_pitch = first.lift_pitch = first.pitch;
   first.context = sc.segments.empty() ? 0 : sc.context_index(sc.segments.front().context);
   out.push_back(first);
   double heading = sc.start_heading_rad;
@@ -63,6 +64,11 @@ std::vector<Footstep> FootstepPlanner::plan(const Scenario& sc) {
       from.toe_off_rad = (stairs ? 0.4 : pace) * g.toe_off_pitch_rad;
       from.heel_strike_rad = (stairs ? 0.2 : pace) * g.heel_strike_pitch_rad;
       from.roll_rad = g.roll_rad;
+      // Both rockers scale with the footstep's own ground contact (the first footstep, a
+      // standing start, takes the coming segment's); a stop lengthens only the foot-flat.
+      const double contact = from.contact_s > 0.0 ? from.contact_s : c.stance_s;
+      from.forefoot_rocker_s = std::min(g.forefoot_rocker_fraction * contact, from.t_lift - from.t_flat());
+      from.lift_pitch = from.pitch + (from.forefoot_rocker_s > 0.0 ? from.toe_off_rad : 0.0);
       from.vertical = stairs ? (s.climb_m > 0 ? 1 : -1) : 0;
       const double sd = ds * i;
       Footstep f;
@@ -81,10 +87,14 @@ std::vector<Footstep> FootstepPlanner::plan(const Scenario& sc) {
       f.path_m = from.path_m + ds;
       f.t_land = from.t_lift + c.swing_s;
       f.t_lift = f.t_land + c.stance_s;
+      f.contact_s = c.stance_s;
+      f.heel_rocker_s = g.heel_rocker_fraction * c.stance_s;
+      f.land_pitch = f.pitch - (f.heel_rocker_s > 0.0 ? from.heel_strike_rad : 0.0);
+      f.lift_pitch = f.pitch;
       out.push_back(f);
     }
   }
-  out.back().t_lift += g.end_still_s;
+  out.back().t_lift += g.end_still_s;  // standing flat to the end: no forefoot rocker
   return out;
 }
 

@@ -108,6 +108,17 @@ void parse_gait(const ConfigNode& n, GaitParameters& g) {
   g.heel_strike_hz = n.number("heel_strike_hz", g.heel_strike_hz, 5.0, 200.0);
   g.heel_strike_s = n.number("heel_strike_s", g.heel_strike_s, 0.005, 0.2);
   g.foot_flat_s = n.number("foot_flat_s", g.foot_flat_s, 0.0, 0.3);
+  g.heel_rocker_fraction = n.number("heel_rocker_fraction", g.heel_rocker_fraction, 0.0, 0.9);
+  g.forefoot_rocker_fraction = n.number("forefoot_rocker_fraction", g.forefoot_rocker_fraction, 0.0, 0.9);
+  if (g.heel_rocker_fraction + g.forefoot_rocker_fraction > 0.95)
+    n.fail("forefoot_rocker_fraction", "the rockers leave no foot-flat (heel_rocker_fraction + forefoot_rocker_fraction > 0.95)");
+  g.midstance_roll_rad_s = n.number("midstance_roll_deg_s", g.midstance_roll_rad_s / kDeg, 0.0, 100.0) * kDeg;
+  g.midstance_roll_fraction = n.number("midstance_roll_fraction", g.midstance_roll_fraction, 0.0, 0.9);
+  g.rollover_radius_m = n.number("rollover_radius_m", g.rollover_radius_m, 0.0, 1.0);
+  g.sensor_height_m = n.number("sensor_height_m", g.sensor_height_m, 0.0, 0.5);
+  g.sensor_ahead_m = n.number("sensor_ahead_m", g.sensor_ahead_m, -0.3, 0.3);
+  g.stance_wobble_rad_s = n.number("stance_wobble_deg_s", g.stance_wobble_rad_s / kDeg, 0.0, 60.0) * kDeg;
+  g.stance_wobble_hz = n.number("stance_wobble_hz", g.stance_wobble_hz, 0.5, 50.0);
   g.turn_pivot_fraction = n.number("turn_pivot_fraction", g.turn_pivot_fraction, 0.0, 1.0);
   g.start_still_s = n.number("start_still_s", g.start_still_s, 0.5, 600.0);
   g.end_still_s = n.number("end_still_s", g.end_still_s, 0.5, 600.0);

@@ -169,7 +169,7 @@ SimulationSummary SimulationWriter::run(WalkSimulator& sim, const std::string& d
     for (std::size_t i = 0; i < steps.size(); ++i) {
       const Footstep& s = steps[i];
       const AnomalyTruth a = anomaly_at(sim.environment(), s.p);
-      std::fprintf(ff.get(), "%zu,%.6f,%.6f,%.6f,%.6f,%.4f,%s,%.4f,%.4f\n", i, s.t_lift, s.p.x(), s.p.y(), s.p.z(),
+      std::fprintf(ff.get(), "%zu,%.6f,%.6f,%.6f,%.6f,%.4f,%s,%.4f,%.4f\n", i, s.t_heel_off(), s.p.x(), s.p.y(), s.p.z(),
                    compass_deg(s.yaw_lift), context_name(s.context), a.uT, a.heading_deg);
       if (i > 0) {
         sum.distance_m += (s.p - steps[i - 1].p).head<2>().norm();

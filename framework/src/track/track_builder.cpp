@@ -25,6 +25,7 @@ const TrackPoint& TrackBuilder::add(const Footfall& f, double heading_correction
   point_.position = previous + step;
   point_.velocity = velocity;
   point_.pdr_heading_rad = f.heading_rad;
+  point_.rolling_height_m = f.rolling_height_m;
   point_.heading_rad = angles::wrap_two_pi(f.heading_rad + heading_correction_rad);
   point_.roll_rad = f.accel_roll_rad;
   point_.pitch_rad = f.accel_pitch_rad;

@@ -137,6 +137,12 @@ StoredCalibration parse_payload(const YAML::Node& root) {
   const double points = field(st, "points", "stats.");
   if (points < 0 || points != std::floor(points)) throw Corrupt{"stats.points: not a count"};
   s.points = static_cast<std::size_t>(points);
+  // Written since the full-rate background calibration; older files: one point per footfall.
+  if (st["footfalls"]) {
+    const double f = field(st, "footfalls", "stats.");
+    if (f < 0 || f != std::floor(f)) throw Corrupt{"stats.footfalls: not a count"};
+    s.footfalls = static_cast<std::size_t>(f);
+  }
   s.plane_rms_uT = field(st, "plane_rms_uT", "stats.");
   s.ellipse_rms_uT = field(st, "ellipse_rms_uT", "stats.");
   s.plane_sigma_uT = field(st, "plane_sigma_uT", "stats.");
@@ -173,8 +179,10 @@ std::string canonical_payload(const StoredCalibration& v) {
     << "vertical_offset_uT: " << num(c.vertical_offset_uT) << "\n"
     << "field_radius_uT: " << num(c.field_radius_uT) << "\n"
     << "stats:\n"
-    << "  points: " << s.points << "\n"
-    << "  plane_rms_uT: " << num(s.plane_rms_uT) << "\n"
+    << "  points: " << s.points << "\n";
+  // Only when known, so a file written before the key existed still checks.
+  if (s.footfalls > 0) o << "  footfalls: " << s.footfalls << "\n";
+  o << "  plane_rms_uT: " << num(s.plane_rms_uT) << "\n"
     << "  ellipse_rms_uT: " << num(s.ellipse_rms_uT) << "\n"
     << "  plane_sigma_uT: " << num(s.plane_sigma_uT) << "\n"
     << "  ellipse_sigma_uT: " << num(s.ellipse_sigma_uT) << "\n"

@@ -7,18 +7,20 @@ namespace pdrnav::magnetometer {
 
 CalibrationTurnDetector::CalibrationTurnDetector(const TurnDetectorParams& params) : p_(params) {}
 
-bool CalibrationTurnDetector::add(double t, double increment, const std::optional<Eigen::Vector3d>& field_uT) {
+bool CalibrationTurnDetector::add(double t, double increment, const std::vector<Eigen::Vector3d>& fields_uT) {
   turn_.clear();
   heading_rad_ += increment;
-  if (!field_uT) return false;
-  points_.push_back({t, *field_uT, heading_rad_});
+  if (fields_uT.empty()) return false;
+  ++footfalls_;
+  for (const auto& f : fields_uT) points_.push_back({t, f, heading_rad_, footfalls_});
   while (!points_.empty() && t - points_.front().t > p_.max_duration_s) points_.pop_front();
   // The shortest stretch ending now that holds a full turn: the latest start that is a turn
-  // away from here.
+  // away from here (the first reading of that footfall).
   const double full = p_.turn_deg * std::numbers::pi / 180.0;
   for (std::size_t j = points_.size(); j-- > 0;) {
     if (std::abs(heading_rad_ - points_[j].pdr_heading_rad) < full) continue;
-    if (points_.size() - j < p_.min_points) return false;
+    while (j > 0 && points_[j - 1].footfall == points_[j].footfall) --j;
+    if (footfalls_ - points_[j].footfall + 1 < p_.min_points) return false;
     turn_start_ = j;
     turn_.assign(points_.begin() + static_cast<std::ptrdiff_t>(j), points_.end());
     return true;
@@ -26,12 +28,17 @@ bool CalibrationTurnDetector::add(double t, double increment, const std::optiona
   return false;
 }
 
+std::size_t CalibrationTurnDetector::turn_footfalls() const {
+  return turn_.empty() ? 0 : turn_.back().footfall - turn_.front().footfall + 1;
+}
+
 void CalibrationTurnDetector::consume(bool accepted) {
   if (accepted) {
     points_.clear();
   } else {
-    const std::size_t n = points_.size() - turn_start_;
-    points_.erase(points_.begin(), points_.begin() + static_cast<std::ptrdiff_t>(turn_start_ + n / 2));
+    // Drop up to the turn's middle footfall.
+    const std::size_t mid = (points_[turn_start_].footfall + footfalls_ + 1) / 2;
+    while (!points_.empty() && points_.front().footfall < mid) points_.pop_front();
   }
   turn_.clear();
 }

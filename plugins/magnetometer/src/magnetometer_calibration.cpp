@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -31,6 +32,28 @@ Eigen::Vector3d MagnetometerCalibration::apply(const Eigen::Vector3d& m) const {
   const Eigen::Vector3d l = misalignment * m;  // Step 1
   const Eigen::Vector2d h = soft_iron_correction * (l.head<2>() - hard_iron_uT);  // Eq. 15
   return {h.x(), h.y(), l.z() - vertical_offset_uT};
+}
+
+double MagnetometerCalibration::heading_sigma_rad() const {
+  const double n = static_cast<double>(stats.footfalls > 0 ? stats.footfalls : stats.points);
+  if (!(field_radius_uT > 0.0) || n < 1.0) return std::numeric_limits<double>::infinity();
+  // A circle fit through n headings: the centre (hard iron), which sets the heading error,
+  // is known to about sigma sqrt(2 / n).
+  return stats.ellipse_sigma_uT / field_radius_uT * std::sqrt(2.0 / n);
+}
+
+double MagnetometerCalibration::radial_sigma_uT(std::span<const Eigen::Vector3d> m) const {
+  std::vector<double> e;
+  e.reserve(m.size());
+  for (const auto& v : m) e.push_back(apply(v).head<2>().norm() - field_radius_uT);
+  if (e.empty()) return std::numeric_limits<double>::infinity();
+  auto mid = e.begin() + static_cast<std::ptrdiff_t>(e.size() / 2);
+  std::nth_element(e.begin(), mid, e.end());
+  const double med = *mid;
+  for (auto& x : e) x = std::abs(x - med);
+  std::nth_element(e.begin(), mid, e.end());
+  // About a zero median: a calibration whose radius is off is off.
+  return 1.4826 * *mid + std::abs(med);
 }
 
 CalibrationResult MagnetometerCalibrator::calibrate(std::span<const Eigen::Vector3d> m) const {

@@ -92,23 +92,50 @@ void MagnetometerHeadingModule::try_background_calibration(double t) {
   } catch (const std::exception& e) {
     verdict.failures.push_back({Gate::kConvergence, e.what()});
   }
-  const std::string when = format("full turn of %.0f footfalls, t %.1f to %.1f s", static_cast<double>(turn.size()),
-                                  turn.front().t, t);
+  r.calibration.stats.footfalls = turns_.turn_footfalls();
+  const std::string when =
+      format("full turn of %.0f footfalls (%.0f readings), ", static_cast<double>(turns_.turn_footfalls()),
+             static_cast<double>(turn.size())) +
+      format("t %.1f to %.1f s", turn.front().t, t);
   const double t_start = turn.front().t;
-  turns_.consume(verdict.accepted());  // invalidates turn
   if (!verdict.accepted()) {
+    turns_.consume(false);  // invalidates turn
     stats_.last_rejection = verdict.summary();
     if (log_) log_(false, "calibration at " + when + " rejected: " + stats_.last_rejection);
     return;
   }
   fit_reference(r.calibration);
+  // A saved or earlier calibration is replaced only by a better one (its own heading-error
+  // estimate), or when this turn shows it wrong: it explains the turn's readings far worse
+  // than the new fit does (the boot's iron changed).
+  std::string why = "no calibration yet";
+  if (calibration_) {
+    const double fresh = r.calibration.stats.ellipse_sigma_uT;
+    const double old_fit = calibration_levelled_ ? 0.0 : calibration_->radial_sigma_uT(m);
+    const bool wrong = !calibration_levelled_ && old_fit > std::max(3.0 * fresh, fresh + 1.0);
+    const double q_new = r.calibration.heading_sigma_rad(), q_old = calibration_->heading_sigma_rad();
+    if (wrong) {
+      why = format("the current one is off on this turn (%.2f uT against the new fit's %.2f uT)", old_fit, fresh);
+    } else if (q_new < q_old) {
+      why = format("better than the current one (heading sigma %.2f against %.2f deg)", q_new / kDeg, q_old / kDeg);
+    } else {
+      turns_.consume(true);
+      if (log_)
+        log_(false, "calibration at " + when +
+                        format(" kept the current one: the new fit is no better (heading sigma %.2f against %.2f deg)",
+                               q_new / kDeg, q_old / kDeg));
+      return;
+    }
+  }
+  turns_.consume(true);
   use_calibration(r.calibration, false);
   ++stats_.calibrations_accepted;
   calibrated_now_ = true;
   if (log_)
     log_(false, "calibration at " + when +
                     format(" accepted: hard iron %.2f, %.2f uT, axis ratio %.3f", r.calibration.hard_iron_uT.x(),
-                           r.calibration.hard_iron_uT.y(), r.calibration.stats.axis_ratio));
+                           r.calibration.hard_iron_uT.y(), r.calibration.stats.axis_ratio) +
+                    " (" + why + ")");
   if (p_.calibration_file.empty()) return;
   StoredCalibration stored{r.calibration, {}};
   stored.origin.data_t_start_s = t_start;
@@ -122,6 +149,57 @@ void MagnetometerHeadingModule::try_background_calibration(double t) {
     // Navigation goes on with the new calibration; only the next walk's start is affected.
     if (log_) log_(true, std::string("cannot save the calibration: ") + e.what());
   }
+}
+
+Eigen::Vector3d MagnetometerHeadingModule::corrected_levelled(const Eigen::Vector3d& m_body, const Tilt& tilt) const {
+  if (!calibration_) return level(m_body, tilt);
+  return calibration_levelled_ ? calibration_->apply(level(m_body, tilt)) : level(calibration_->apply(m_body), tilt);
+}
+
+namespace {
+constexpr std::size_t kReadingsPerFootfall = 8;
+
+// ZYX Euler angles of a body -> ENU attitude: R = Rz(yaw) Ry(pitch) Rx(roll).
+struct Euler {
+  double yaw, pitch, roll;
+};
+Euler euler_of(const Eigen::Quaterniond& q) {
+  const Eigen::Matrix3d r = q.toRotationMatrix();
+  return {std::atan2(r(1, 0), r(0, 0)), std::asin(std::clamp(-r(2, 0), -1.0, 1.0)), std::atan2(r(2, 1), r(2, 2))};
+}
+}  // namespace
+
+std::vector<Eigen::Vector3d> MagnetometerHeadingModule::calibration_readings(
+    const ModuleInput& in, const std::optional<Eigen::Vector3d>& stance_mean) const {
+  if (!stance_mean) return {};
+  if (in.stance_readings.empty()) return {*stance_mean};
+  // The stance's own readings, at most kReadingsPerFootfall of them spread evenly over it:
+  // the points of the circle at full rate. All of the stance, not only its flattest part:
+  // picking by tilt biases the subset towards one end of the foot's roll.
+  std::vector<Eigen::Vector3d> out;
+  const std::size_t n = in.stance_readings.size(), k = std::min(n, kReadingsPerFootfall);
+  for (std::size_t i = 0; i < k; ++i) {
+    const Eigen::Vector3d& m = in.stance_readings[i * n / k].mag_body_uT;
+    if (m.allFinite()) out.push_back(m);
+  }
+  if (out.empty()) return {*stance_mean};
+  return out;
+}
+
+Eigen::Vector3d MagnetometerHeadingModule::levelled_field(const ModuleInput& in) const {
+  if (in.stance_readings.empty()) return corrected_levelled(in.mag_body_uT, in.tilt);
+  // Each reading levelled with its own attitude, turned into the footfall's heading frame by
+  // the PDR's yaw change since, then averaged.
+  const double yaw_ff = euler_of(in.footfall_attitude).yaw;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& r : in.stance_readings) {
+    const Euler e = euler_of(r.attitude);
+    const Eigen::Vector3d c = corrected_levelled(r.mag_body_uT, Tilt{e.roll, e.pitch});
+    const double d = e.yaw - yaw_ff;  // counter-clockwise
+    const double cd = std::cos(d), sd = std::sin(d);
+    sum += Eigen::Vector3d(cd * c.x() - sd * c.y(), sd * c.x() + cd * c.y(), c.z());
+  }
+  return sum / static_cast<double>(in.stance_readings.size());
 }
 
 ModuleOutput MagnetometerHeadingModule::on_footfall(const ModuleInput& in) {
@@ -161,7 +239,7 @@ ModuleOutput MagnetometerHeadingModule::on_footfall(const ModuleInput& in) {
   // horizontally": a stance foot on flat ground is level within a degree or two), and the
   // correction is applied in the body frame before levelling, where hard and soft iron live:
   // on a 14 deg slope a levelled-frame correction misplaces the hard iron by ~0.2 uT (0.5 deg).
-  if (p_.background_calibration && turns_.add(in.t, in.pdr_heading_increment_rad, body))
+  if (p_.background_calibration && turns_.add(in.t, in.pdr_heading_increment_rad, calibration_readings(in, body)))
     try_background_calibration(in.t);
 
   ModuleOutput out;
@@ -173,9 +251,7 @@ ModuleOutput MagnetometerHeadingModule::on_footfall(const ModuleInput& in) {
   // still good enough to watch for disturbances, not (by default) to steer the heading.
   const bool steer = calibration_ || p_.aid_uncalibrated;
   if (body) {
-    const Eigen::Vector3d c = !calibration_         ? level(*body, in.tilt)
-                              : calibration_levelled_ ? calibration_->apply(level(*body, in.tilt))
-                                                      : level(calibration_->apply(*body), in.tilt);
+    const Eigen::Vector3d c = levelled_field(in);
     mag_heading = wrap_two_pi(level_heading_rad(c.head<2>()) + declination_rad_);
     DisturbanceInput di;
     di.field_magnitude_uT = c.norm();

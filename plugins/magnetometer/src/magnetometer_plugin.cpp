@@ -116,7 +116,7 @@ class MagnetometerPlugin final : public pdrnav::sdk::HeadingAidPlugin {
 
   void seed(double heading_rad, double variance_rad2) override { module_.seed(heading_rad, variance_rad2); }
 
-  pdrnav::sdk::HeadingOutput on_footfall(const pdrnav_footfall& f, pdrnav::sdk::SampleRange) override {
+  pdrnav::sdk::HeadingOutput on_footfall(const pdrnav_footfall& f, pdrnav::sdk::SampleRange samples) override {
     mag::ModuleInput in;
     in.t = f.t;
     in.dt_s = f.dt_since_last;
@@ -126,6 +126,13 @@ class MagnetometerPlugin final : public pdrnav::sdk::HeadingAidPlugin {
     in.mag_body_uT = Eigen::Vector3d(f.mean_mag[0], f.mean_mag[1], f.mean_mag[2]);
     in.tilt = {f.accel_roll_rad, f.accel_pitch_rad};
     in.fused_absolute = pdrnav::sdk::fused_heading_absolute(f);
+    if (samples.navigated()) {
+      auto quat = [](const double* q) { return Eigen::Quaterniond(q[0], q[1], q[2], q[3]); };
+      in.footfall_attitude = quat(f.attitude_wxyz);
+      for (const pdrnav_imu_sample& s : samples)
+        if (s.stance && s.has_mag)
+          in.stance_readings.push_back({Eigen::Vector3d(s.mag[0], s.mag[1], s.mag[2]), quat(s.attitude_wxyz)});
+    }
     const mag::ModuleOutput m = module_.on_footfall(in);
 
     pdrnav::sdk::HeadingOutput out = m.has_heading ? pdrnav::sdk::HeadingOutput::absolute(m.heading_rad, m.variance_rad2)

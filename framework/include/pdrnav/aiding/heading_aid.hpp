@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "pdrnav/core/footfall.hpp"
-#include "pdrnav/core/imu_sample.hpp"
+#include "pdrnav/core/navigated_sample.hpp"
 
 namespace pdrnav {
 
@@ -36,11 +36,11 @@ class HeadingAid {
   virtual void seed(double fused_heading_rad, double variance_rad2) = 0;
   virtual void set_active(bool active) = 0;
   // Called at every footfall for every instance (inactive ones run in shadow mode).
-  // `samples` are the raw samples since the previous footfall. `fused_heading_rad` is the
+  // `samples` are the samples since the previous footfall, as the core navigated them. `fused_heading_rad` is the
   // host's current fused heading before this footfall's output is applied; fused_absolute
   // says whether an absolute heading has ever set it (else it is relative to the
   // conventional initial heading, whatever its variance).
-  virtual HeadingOutput on_footfall(const Footfall& footfall, std::span<const ImuSample> samples,
+  virtual HeadingOutput on_footfall(const Footfall& footfall, std::span<const NavigatedSample> samples,
                                     double fused_heading_rad, double fused_variance_rad2, bool fused_absolute) = 0;
 };
 

@@ -36,7 +36,7 @@ class HeadingFusion {
   // The outputs of every instance at the last footfall, in the order of aids().
   const std::vector<HeadingOutput>& last_outputs() const { return outputs_; }
 
-  const FusedHeading& on_footfall(const Footfall& f, std::span<const ImuSample> samples);
+  const FusedHeading& on_footfall(const Footfall& f, std::span<const NavigatedSample> samples);
   const FusedHeading& current() const { return fused_; }
 
  private:

@@ -31,7 +31,7 @@ class PluginHeadingAid final : public HeadingAid {
   void seed(double fused_heading_rad, double variance_rad2) override;
   void set_active(bool active) override;
   // Absolute headings come back wrapped to [0, 2pi), corrections to (-pi, pi].
-  HeadingOutput on_footfall(const Footfall& footfall, std::span<const ImuSample> samples,
+  HeadingOutput on_footfall(const Footfall& footfall, std::span<const NavigatedSample> samples,
                             double fused_heading_rad, double fused_variance_rad2, bool fused_absolute) override;
 
   const PluginInfo& info() const { return library_->info(); }

@@ -37,6 +37,7 @@ struct Footfall {
   double heading_variance = 0.0;                                  // rad^2
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();            // estimated, rad/s
   Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();           // estimated, m/s^2
+  double rolling_height_m = 0.0;   // sensor above the sole's rolling contact, estimated (error_state_filter.hpp)
 
   // What the filter corrected while the walker stood still (a stop longer than
   // zaru_min_stance_s): part of step and heading_increment_rad above, but not motion. The

@@ -8,12 +8,14 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "pdrnav/core/error_state_filter.hpp"
 #include "pdrnav/core/footfall.hpp"
 #include "pdrnav/core/imu_sample.hpp"
 #include "pdrnav/core/initial_alignment.hpp"
+#include "pdrnav/core/navigated_sample.hpp"
 #include "pdrnav/core/pdr_parameters.hpp"
 #include "pdrnav/core/strapdown.hpp"
 #include "pdrnav/core/timestamp_guard.hpp"
@@ -29,7 +31,10 @@ struct PdrStats {
   std::uint64_t saturated_samples = 0;  // gyro at its range limit
   std::uint64_t alignment_restarts = 0;
   double aligned_at_t = 0.0;
+  bool aligned_in_motion = false;       // on a walking stance (the log starts in motion), not in a rest
   double distance_m = 0.0;              // horizontal path length between footfalls
+  double rolling_height_m = 0.0;        // estimate at the end (error_state_filter.hpp)
+  double rolling_height_sigma_m = 0.0;
   TimingStats timing;
 };
 
@@ -44,11 +49,23 @@ class PdrCore {
   bool finish();
 
   const Footfall& footfall() const { return footfall_; }
+  // Keep the navigated samples of each stride (for the heading aids; off by default). A
+  // stride longer than max_samples keeps its first max_samples (the rest are counted).
+  void record_stride_samples(bool on, std::size_t max_samples = 65536);
+  // The samples of the stride footfall() closed: after the previous footfall, up to and
+  // including its last stance sample. Valid until the next push() or finish().
+  std::span<const NavigatedSample> footfall_samples() const {
+    return std::span<const NavigatedSample>(stride_.data(), stride_split_);
+  }
+  // Samples a stride could not keep (record_stride_samples' max_samples).
+  std::uint64_t samples_not_recorded() const { return samples_not_recorded_; }
   bool aligned() const { return aligned_; }
   const NavState& state() const { return ins_.state(); }
   const ErrorStateFilter& filter() const { return filter_; }
   const Eigen::Vector3d& gyro_bias() const { return gyro_bias_; }
   const Eigen::Vector3d& accel_bias() const { return accel_bias_; }
+  // The sensor's estimated height above the rolling contact of the sole (error_state_filter.hpp).
+  double rolling_height() const { return rolling_height_; }
   // Last detector decision (for diagnostics and tests).
   const ZeroVelocityDetector::Decision& last_decision() const { return decision_; }
   PdrStats stats() const;
@@ -60,13 +77,19 @@ class PdrCore {
     double dt = 0.0;
   };
   void start(const AlignmentResult& a);
+  // One sample after the alignment: detector window, then the window's centre is navigated.
+  bool navigate(const ImuSample& sample, double dt);
   bool process(const Pending& p, bool still);
   void inflate_for_clipping(const Pending& p);
   bool velocity_consistent_with_rest() const;
   // standing: the correction was made while the walker stood (counted as a rest correction).
-  void apply(const ErrorStateFilter::Vector15& dx, bool standing = false);
+  void apply(const ErrorStateFilter::Vector& dx, bool standing = false);
   void accumulate_stance(const Pending& p, const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel);
-  bool close_stance();
+  // One zero angular rate update per block of a rest (FilterParameters::zaru_block_s).
+  void accumulate_rest_rate(const Pending& p, const Eigen::Vector3d& gyro, bool standing);
+  void record(const Pending& p, bool still);
+  // next_stride: the sample being processed is not part of the stance and starts the next stride.
+  bool close_stance(bool next_stride);
 
   PdrParameters params_;
   TimestampGuard clock_;
@@ -79,6 +102,7 @@ class PdrCore {
   ErrorStateFilter filter_;
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_bias_ = Eigen::Vector3d::Zero();
+  double rolling_height_ = 0.0;
 
   // Detector window: samples in a ring, corrected gyro/accel mirrored (each written at i and
   // i + W) so any window is one contiguous run.
@@ -97,6 +121,14 @@ class PdrCore {
 
   std::uint32_t clip_run_[3] = {0, 0, 0};  // consecutive clipped samples per gyro axis
 
+  // The rest's current zero yaw-rate block (bias-corrected gyro about the vertical).
+  struct RestRateBlock {
+    std::uint32_t n = 0;
+    double t0 = 0.0;
+    double sum = 0.0, sum_sq = 0.0;  // of the vertical rate
+  };
+  RestRateBlock rest_block_;
+
   // The open stance.
   bool in_stance_ = false;
   std::uint32_t stance_n_ = 0;
@@ -108,6 +140,13 @@ class PdrCore {
 
   Footfall footfall_;
   bool have_footfall_ = false;
+  // Navigated samples of the current stride (record_stride_samples).
+  bool record_ = false;
+  std::size_t record_max_ = 0;
+  std::vector<NavigatedSample> stride_;
+  std::size_t stride_split_ = 0;  // the closed footfall's samples are stride_[0, stride_split_)
+  bool split_pending_ = false;    // drop them before the next sample
+  std::uint64_t samples_not_recorded_ = 0;
   double last_yaw_enu_ = 0.0;
   PdrStats stats_;
 };

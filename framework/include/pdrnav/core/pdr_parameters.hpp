@@ -6,10 +6,11 @@
 
 namespace pdrnav {
 
+// Alignment on the first stance (initial_alignment.hpp); "still" is the detector's base test.
 struct AlignmentParameters {
-  double duration_s = 0.4;             // stillness needed before navigation starts
-  double max_gyro_rad_s = 0.05;        // |w| above this restarts it (a foot creeping at 0.1 rad/s would bias the gyro)
-  double max_accel_dev_mps2 = 0.6;     // | |f| - g | above this restarts it
+  double duration_s = 0.4;             // a rest this long aligns at once
+  double min_stance_s = 0.1;           // else the first still period this long aligns when it ends
+  double max_accel_dev_mps2 = 0.6;     // | |mean f| - g | above this: not a foot on the ground, try again
   double initial_heading_deg = 0.0;    // compass heading of body x at the start
 };
 
@@ -45,21 +46,32 @@ struct FilterParameters {
   double accel_bias_walk_mps2_sqrt_s = 1e-4;
   double gyro_bias_walk_rad_s_sqrt_s = 1e-5;
   double zupt_noise_mps = 0.01;
-  // A rolling foot is not at rest: the sensor sits r away from the heel/toe pivot and moves
-  // at |w x r|. The ZUPT noise grows by this lever arm times |w|, so the heel-strike and
-  // toe-off ends of a stance do not pull the stride short.
+  // The stance measurement is the rolling contact (error_state_filter.hpp): the sensor moves
+  // at h (w_y, -w_x, 0) while the foot rolls over its sole. The rolling height h starts at
+  // rolling_height_m with rolling_height_sigma_m and is estimated from the stances (0 sigma:
+  // fixed). What the model leaves out (a yaw about a contact away from the sensor, the
+  // vertical part of the roll) grows the noise by this lever arm times |w|.
+  double rolling_height_m = 0.05;
+  double rolling_height_sigma_m = 0.05;
+  double rolling_height_walk_m_sqrt_s = 1e-4;
   double zupt_lever_arm_m = 0.15;
-  bool zaru = true;                    // zero angular rate update while still
-  // A walking foot's stance is never still to the ZARU's noise: it wobbles at 0.01-0.05
-  // rad/s and at turns its rate passes through zero, so a ZARU there learns the wobble as
-  // bias (several degrees of heading on a return leg). The rest that continues the initial
-  // alignment is the one stance known to be a rest, and its ZARU is what repairs an
-  // alignment made on a settling foot (the ZUPT's tilt coupling tells creep from bias).
-  // ... so the ZARU runs only in rests: the one that continues the alignment, and any stance
-  // that has lasted zaru_min_stance_s (a walker who stops). Stride stances are shorter.
+  bool zaru = true;                    // zero yaw-rate update in rests
+  // A walking foot's stance is never still to a gyro: it wobbles at 0.01-0.05 rad/s and at
+  // turns its rate passes through zero, so a ZARU there would learn the wobble as bias. The
+  // ZARU runs only in rests: the one that the walk starts with, and any stance that has
+  // lasted zaru_min_stance_s (a walker who stops); stride stances are shorter. It constrains
+  // only the vertical rate: a foot's tilting creep shows in its accelerometers, and the
+  // ZUPT's tilt coupling tells it from bias; a yaw shows nowhere else.
   double zaru_min_stance_s = 1.5;
-  double zaru_noise_rad_s = 0.2 * std::numbers::pi / 180.0;
-  double zaru_max_rate_rad_s = 0.08;   // only when the foot barely turns (a rolling foot would corrupt the bias)
+  // A resting foot creeps and settles, and that motion is correlated over tenths of a second:
+  // the ZARU takes one measurement per block of zaru_block_s (the block's mean rate), not one
+  // per sample, so what it learns grows with the rest's duration, not with the sample rate.
+  // Its 1-sigma is the larger of zaru_noise_rad_s, how fast a resting foot may creep about the
+  // vertical (the stillest rests of the LORD walks repeat their mean vertical rate to
+  // 0.03-0.04 deg/s from one 0.4-s window to the next), and the white-noise sigma of the
+  // block's mean (its scatter over sqrt(n)).
+  double zaru_block_s = 0.1;
+  double zaru_noise_rad_s = 0.05 * std::numbers::pi / 180.0;
   // A clipped gyro loses rotation the filter cannot see. A run of n samples at or above
   // gyro_saturation_rad_s (from the sensor profile's range; 0: never) on one axis grows the
   // attitude variance along that body axis to (saturated_rate_sigma_rad_s * n dt)^2 (one
@@ -70,7 +82,8 @@ struct FilterParameters {
   double initial_tilt_sigma_rad = 1.0 * std::numbers::pi / 180.0;
   double initial_heading_sigma_rad = 0.1 * std::numbers::pi / 180.0;
   double initial_accel_bias_sigma_mps2 = 0.05;
-  double initial_gyro_bias_sigma_rad_s = 0.05 * std::numbers::pi / 180.0;
+  // The gyro bias starts at zero (initial_alignment.hpp) with this prior: MEMS turn-on bias.
+  double initial_gyro_bias_sigma_rad_s = 0.5 * std::numbers::pi / 180.0;
 };
 
 struct PdrParameters {

@@ -15,6 +15,12 @@
 
 namespace pdrnav {
 
+// Samples in the SHOE window at a sample rate: odd, at least 3.
+int shoe_window_samples(double window_s, double sample_rate_hz);
+// The SHOE statistic T over n samples given oldest first, every stride-th element.
+double shoe_statistic(const Eigen::Vector3d* gyro, const Eigen::Vector3d* accel, int n, int stride,
+                      double gravity_mps2, const DetectorParameters& params);
+
 class ZeroVelocityDetector {
  public:
   struct Decision {
@@ -40,7 +46,6 @@ class ZeroVelocityDetector {
   DetectorParameters params_;
   int window_;
   double gravity_;
-  double inv_var_a_, inv_var_w_;
   double log_base_, log_max_;
   // Valley/peak memory in blocks: the horizon min/max is the extreme over the finished blocks
   // plus the running block, an O(1) sliding extreme without per-sample allocation.

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "pdrnav/eval/ground_truth.hpp"
+#include "pdrnav/eval/stride_metrics.hpp"
 #include "pdrnav/eval/track_file.hpp"
 
 namespace pdrnav::eval {
@@ -53,6 +54,8 @@ struct GcpScore {
   double rotation_deg = 0.0;      // counter-clockwise (about up), GCP frame -> navigation frame
   long long anchor_stride = 0;
   std::vector<StrideResult> per_stride;
+  // Stride lengths and directions between consecutive matched strides (stride_metrics.hpp).
+  StrideMetrics stride_stats;
 };
 
 // Throws std::invalid_argument for an empty track, fewer than two GCP strides, GCPs that never

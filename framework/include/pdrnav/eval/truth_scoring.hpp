@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "pdrnav/eval/sim_truth.hpp"
+#include "pdrnav/eval/stride_metrics.hpp"
 #include "pdrnav/eval/track_file.hpp"
 
 namespace pdrnav::eval {
@@ -86,6 +87,8 @@ struct TruthScore {
   long long anchor_footfall = -1;   // 0-based track row of the anchor; -1 unless aligned
   std::vector<ContextScore> contexts;  // in order of first appearance
   std::vector<TruthFootfallResult> per_footfall;
+  // From each track footfall to the next (stride_metrics.hpp).
+  StrideMetrics stride_stats;
 };
 
 // `truth_at_track[i]` is the truth at track[i].t (sample_truth). std::invalid_argument for an

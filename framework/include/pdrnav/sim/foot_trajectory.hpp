@@ -1,20 +1,26 @@
 #pragma once
 // The instrumented foot's motion as an analytic function of time, with its first and second
 // derivatives in closed form, so the ideal IMU derived from it is exact (no numerical
-// differentiation). Between footsteps:
-//   stance: position fixed (velocity exactly zero), foot flat at the slope's pitch, yaw
-//           pivoting smoothly from its landing to its lift-off value (a turn on the spot);
-//   swing:  horizontal progress along the chord and yaw by a septic smoothstep (zero speed,
-//           acceleration and jerk at both ends), height by the same profile (early for
-//           stairs up, late for stairs down) plus a clearance bump, pitch toe-down at
-//           toe-off and toe-up at heel strike, a small roll, and a heel-strike burst (a
-//           windowed sinusoid of a few g) just before foot-flat.
+// differentiation). The foot is rigid and rolls without slipping over a circular roll-over
+// shape (GaitParameters::rollover_radius_m) with the sensor sensor_height_m above the
+// contact, so the sensor moves for most of every stance, as a point on a wheel does:
+//   heel rocker:     from heel strike (already rolling down) to foot-flat;
+//   foot flat:       at the slope's pitch, the sensor still but for a small wobble of the
+//                    foot on the floor (exactly still without it);
+//   forefoot rocker: from heel-off (at rest) to toe-off (still rolling), turning the
+//                    stance's share of a corner on the ball of the foot;
+//   swing:           position and pitch by quintics that join the rockers' position, velocity
+//                    and acceleration (pitch, rate and angular acceleration) at both ends,
+//                    plus the stairs' early/late rise, a clearance bump, yaw by a septic
+//                    smoothstep, a small roll, and a heel-strike burst (a windowed sinusoid of
+//                    a few g) just before heel strike.
 // Attitude is R = Rz(yaw) Ry(pitch) Rx(roll); every profile is at least C2, so the body rate
 // is C1 and the specific force C0.
 #include <cstddef>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "pdrnav/sim/footstep_planner.hpp"
 
@@ -27,7 +33,7 @@ struct FootState {
   Eigen::Matrix3d r_nb = Eigen::Matrix3d::Identity();  // body FLU -> world ENU
   Eigen::Vector3d omega_b = Eigen::Vector3d::Zero();   // body angular rate
   double yaw = 0.0;  // ENU yaw of body x (unwrapped)
-  bool stance = true;
+  bool stance = true;    // the foot flat (the sensor still but for the stance wobble)
   int context = 0;
   std::size_t footstep = 0;  // the footstep of this stance, or the one the swing left
 };
@@ -41,6 +47,9 @@ class FootTrajectory {
   FootState evaluate(double t);
 
  private:
+  // The sensor while footstep f rolls from heel strike to flat (heel) or from heel-off to toe-off.
+  FootState rocker(const Footstep& f, double t, bool heel) const;
+
   std::vector<Footstep> steps_;
   GaitParameters gait_;
   std::size_t k_ = 0;

@@ -12,11 +12,22 @@
 
 namespace pdrnav::sim {
 
+// A stance is ground contact from heel strike (t_land) to toe-off (t_lift): the foot rolls
+// about its heel down to flat (heel rocker), stands flat (the only part where the sensor is
+// still), then rolls about the ball of the foot up to toe-off (forefoot rocker).
 struct Footstep {
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();  // sensor position during the stance (ENU)
-  double t_land = 0.0, t_lift = 0.0;  // the stance: velocity exactly zero in [t_land, t_lift]
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();  // sensor position while the foot is flat (ENU)
+  double t_land = 0.0, t_lift = 0.0;  // heel strike and toe-off
+  double contact_s = 0.0;             // the gait's ground contact, before any stop lengthens it
+  double heel_rocker_s = 0.0;         // [t_land, t_flat()]: rolling down about the heel
+  double forefoot_rocker_s = 0.0;     // [t_heel_off(), t_lift]: rolling up about the ball
   double yaw_land = 0.0, yaw_lift = 0.0;  // ENU yaw, unwrapped; differ by a stance pivot
   double pitch = 0.0;                 // foot flat on the ground (slope), positive toe down
+  double land_pitch = 0.0;            // at heel strike (toe up: below pitch)
+  double lift_pitch = 0.0;            // at toe-off (toe down: above pitch)
+  // The foot is flat and the sensor exactly still in [t_flat(), t_heel_off()].
+  double t_flat() const { return t_land + heel_rocker_s; }
+  double t_heel_off() const { return t_lift - forefoot_rocker_s; }
   int context = 0;
   double path_m = 0.0;                // horizontal distance along the path
   bool calibration = false;           // landed on a calibration circle

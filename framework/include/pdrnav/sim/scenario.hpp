@@ -25,18 +25,36 @@ struct GaitParameters {
   double speed_mps = 1.4;            // default pace of walking segments
   double reference_speed_mps = 1.4;  // the pace the figures below describe
   double stride_time_s = 1.05;       // one full gait cycle of the instrumented foot
-  double stance_fraction = 0.4;      // zero-velocity part of the cycle
+  double stance_fraction = 0.4;      // ground-contact part of the cycle (heel strike to toe-off)
   double min_stance_s = 0.3;
   double max_stance_s = 0.6;
   double clearance_m = 0.06;          // extra sensor height at mid-swing
   double toe_off_pitch_rad = 0.70;    // 40 deg, toe down
-  double heel_strike_pitch_rad = 0.52;  // 30 deg, toe up
+  double heel_strike_pitch_rad = 0.35;  // 20 deg, toe up
   double roll_rad = 0.05;             // 3 deg eversion bump in swing
   double heel_strike_g = 3.0;         // peak of the impact burst
   double heel_strike_hz = 40.0;
   double heel_strike_s = 0.05;        // burst duration
-  double foot_flat_s = 0.08;          // from the burst to the start of the stance
-  double turn_pivot_fraction = 0.3;   // share of a corner turned in stance (rest in swing)
+  double foot_flat_s = 0.08;          // from the burst to heel strike
+  // The rolling foot: a rigid foot that rolls without slipping over a circular roll-over
+  // shape (radius rollover_radius_m, the foot-and-shoe's effective rocker) from heel strike
+  // to foot-flat (heel rocker) and from heel-off to toe-off (forefoot rocker), with the
+  // sensor sensor_height_m above the contact (it moves forward at that height times the
+  // pitch rate, as a point on a wheel does), flat and still in between. A zero-velocity
+  // update on the rolling parts must not erase that motion.
+  double heel_rocker_fraction = 0.35;     // of the ground contact (heel strike to toe-off)
+  double forefoot_rocker_fraction = 0.55;
+  // Each rocker's part next to foot-flat is a slow roll at up to this rate (a foot on the
+  // ground keeps rolling slowly; it is still for a moment only).
+  double midstance_roll_rad_s = 0.45;
+  double midstance_roll_fraction = 0.5;   // of each rocker
+  double rollover_radius_m = 0.3;
+  double sensor_height_m = 0.07;          // above the sole's contact point at foot-flat
+  double sensor_ahead_m = 0.0;            // ahead of that contact point, along the foot
+  // Micro-motion of the flat foot (a rocking on the floor about the sole below the sensor): peak rate and frequency.
+  double stance_wobble_rad_s = 0.15;
+  double stance_wobble_hz = 4.0;
+  double turn_pivot_fraction = 0.3;   // share of a corner turned in stance, on the ball of the foot (rest in swing)
   double start_still_s = 10.0;        // standing still before the first step (alignment)
   double end_still_s = 5.0;
 };

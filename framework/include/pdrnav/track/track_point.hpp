@@ -19,6 +19,7 @@ struct TrackPoint {
   double sigma_heading_rad = 0.0;
   std::string source = "pdr";      // who decided the heading: "pdr" or an aiding instance
   std::string context;             // environment context at this footfall ("" without aiding)
+  double rolling_height_m = 0.0;   // the PDR core's estimate of the sensor's height above the rolling contact
 };
 
 }  // namespace pdrnav

@@ -131,7 +131,7 @@ inline double motion_heading_increment(const pdrnav_footfall& f) {
              : f.heading_increment_rad;
 }
 
-// The raw samples of a footfall as a range of pdrnav_imu_sample, honouring the host's stride.
+// The samples of a footfall as a range of pdrnav_imu_sample, honouring the host's stride.
 class SampleRange {
  public:
   class iterator {
@@ -158,6 +158,10 @@ class SampleRange {
 
   std::size_t size() const { return count_; }
   bool empty() const { return count_ == 0; }
+  // ABI 1.2: the host passes each sample's attitude and stance flag (an older host does not).
+  bool navigated() const {
+    return base_ != nullptr && stride_ >= offsetof(pdrnav_imu_sample, stance) + sizeof(int32_t);
+  }
   const pdrnav_imu_sample& operator[](std::size_t i) const {
     return *reinterpret_cast<const pdrnav_imu_sample*>(base_ + i * stride_);
   }

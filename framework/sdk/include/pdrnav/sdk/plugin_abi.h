@@ -36,7 +36,7 @@
 #include <stdint.h>
 
 #define PDRNAV_ABI_MAJOR 1
-#define PDRNAV_ABI_MINOR 1 /* 1.1: site_field and config_path services, pdrnav_footfall.fused_heading_absolute */
+#define PDRNAV_ABI_MINOR 2 /* 1.1: site_field and config_path services, pdrnav_footfall.fused_heading_absolute; 1.2: per-sample attitude and stance */
 
 /* The one exported symbol. */
 #define PDRNAV_PLUGIN_ENTRY_NAME "pdrnav_plugin_entry"
@@ -201,10 +201,18 @@ typedef struct pdrnav_imu_sample {
   double mag[3];   /* uT, zero when has_mag is 0 */
   int32_t has_mag;
   uint32_t reserved0;
+  /* --- ABI 1.2 (present when pdrnav_samples.sample_size covers them) --- */
+  /* The PDR's attitude after navigating this sample, body FLU -> ENU, w first: what a
+   * reading taken while the foot rolls or turns is levelled and compared with. The same
+   * frame as pdrnav_footfall.attitude_wxyz (relative heading until an aid makes it
+   * absolute). */
+  double attitude_wxyz[4];
+  int32_t stance;  /* 1 if the zero-velocity detector called this sample still */
+  uint32_t reserved1;
 } pdrnav_imu_sample;
 
-/* The raw samples since the previous footfall (up to and including this one's last stance
- * sample). Valid during on_footfall only. */
+/* The samples since the previous footfall (up to and including this one's last stance
+ * sample), as the PDR navigated them. Valid during on_footfall only. */
 typedef struct pdrnav_samples {
   uint32_t struct_size;
   uint32_t sample_size; /* stride in bytes between samples, >= the v1.0 pdrnav_imu_sample */

@@ -22,20 +22,25 @@ struct TurnDetectorParams {
   std::size_t min_points = 12;    // footfalls with a field reading (a 3.5-m circle gives ~16)
 };
 
+// One reading of a footfall's stance (several per footfall when the host passes them).
 struct TurnPoint {
   double t = 0.0;
-  Eigen::Vector3d field_uT = Eigen::Vector3d::Zero();  // raw stance-mean field, body frame
-  double pdr_heading_rad = 0.0;                        // unwrapped, clockwise
+  Eigen::Vector3d field_uT = Eigen::Vector3d::Zero();  // raw field, body frame
+  double pdr_heading_rad = 0.0;                        // the footfall's, unwrapped, clockwise
+  std::size_t footfall = 0;                            // counts footfalls, for min_points
 };
 
 class CalibrationTurnDetector {
  public:
   explicit CalibrationTurnDetector(const TurnDetectorParams& params = {});
 
-  // One footfall: its PDR heading increment (clockwise, rad) and its field reading if it
-  // has one. True when the footfalls of the last full turn are ready in turn().
-  bool add(double t, double pdr_heading_increment_rad, const std::optional<Eigen::Vector3d>& field_uT);
+  // One footfall: its PDR heading increment (clockwise, rad) and its field readings (none,
+  // the stance mean, or the stance's own readings). True when the readings of the last full
+  // turn are ready in turn().
+  bool add(double t, double pdr_heading_increment_rad, const std::vector<Eigen::Vector3d>& fields_uT);
   const std::vector<TurnPoint>& turn() const { return turn_; }
+  // Footfalls in turn().
+  std::size_t turn_footfalls() const;
   // After the fit: accepted starts afresh; rejected drops the first half of the turn, so a
   // walker still circling gets another try half a turn later.
   void consume(bool accepted);
@@ -46,6 +51,7 @@ class CalibrationTurnDetector {
   TurnDetectorParams p_;
   std::deque<TurnPoint> points_;
   double heading_rad_ = 0.0;
+  std::size_t footfalls_ = 0;
   std::size_t turn_start_ = 0;  // index in points_ of turn().front()
   std::vector<TurnPoint> turn_;
 };

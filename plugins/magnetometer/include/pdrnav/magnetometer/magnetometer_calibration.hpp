@@ -26,6 +26,7 @@ struct FitStatistics {
   double in_plane_ratio = 0.0;      // from Step 1: how well the points span the plane
   int solver_iterations = 0;
   bool converged = false;
+  std::size_t footfalls = 0;        // distinct headings the points came from (0: unknown, take points)
 };
 
 struct MagnetometerCalibration {
@@ -40,6 +41,15 @@ struct MagnetometerCalibration {
   double vertical_offset_uT = 0.0;
   double field_radius_uT = 0.0;     // expected corrected horizontal field magnitude
   FitStatistics stats;
+
+  // The calibration's own estimate of its heading error (1-sigma, rad): the robust ellipse
+  // residual over the field radius, shrunk by the number of distinct headings it saw (the
+  // readings of one stance share their heading). What "better" means when a new fit meets a
+  // saved one.
+  double heading_sigma_rad() const;
+  // Robust spread (1.4826 MAD) of the corrected horizontal magnitude of these body readings
+  // about field_radius_uT: how well this calibration explains another turn's data.
+  double radial_sigma_uT(std::span<const Eigen::Vector3d> m_body_uT) const;
 
   // Eq. 15 after Step 1: the corrected field in the body frame (uT). z is only offset, not
   // scaled: a horizontal turn does not observe the vertical soft iron. A constant yaw

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "pdrnav/magnetometer/calibration_gates.hpp"
 #include "pdrnav/magnetometer/calibration_store.hpp"
@@ -72,6 +73,16 @@ struct ModuleInput {
   Eigen::Vector3d mag_body_uT = Eigen::Vector3d::Zero();  // stance mean, body FLU
   Tilt tilt;                           // accelerometer roll/pitch at the footfall
   bool fused_absolute = true;          // whether the host's heading (a seed) is absolute
+  // From a host that passes each sample's attitude (ABI 1.2): the stance's readings with the
+  // PDR attitude (body FLU -> ENU) of each, and the attitude at the footfall. The heading is
+  // then levelled sample by sample and referred to the footfall's attitude: a foot rolls
+  // and turns during its stance, and a plain stance mean blurs that into the reading.
+  struct StanceReading {
+    Eigen::Vector3d mag_body_uT = Eigen::Vector3d::Zero();
+    Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();
+  };
+  std::vector<StanceReading> stance_readings;
+  Eigen::Quaterniond footfall_attitude = Eigen::Quaterniond::Identity();
 };
 
 struct ModuleOutput {
@@ -122,6 +133,14 @@ class MagnetometerHeadingModule {
   // after levelling; else before (the background fit).
   void use_calibration(const MagnetometerCalibration& c, bool levelled_input);
   void try_background_calibration(double t);
+  // The corrected field at the footfall, levelled (x forward, z up): from the stance's
+  // readings when the host passes them, else from the stance mean and the accelerometer tilt.
+  Eigen::Vector3d levelled_field(const ModuleInput& in) const;
+  // A footfall's readings for the background calibration: the stance's own readings when the
+  // host passes them, else the stance mean.
+  std::vector<Eigen::Vector3d> calibration_readings(const ModuleInput& in,
+                                                    const std::optional<Eigen::Vector3d>& stance_mean) const;
+  Eigen::Vector3d corrected_levelled(const Eigen::Vector3d& m_body, const Tilt& tilt) const;
   void fit_reference(MagnetometerCalibration& c) const;
 
   ModuleParams p_;
