@@ -28,7 +28,8 @@ TEST(RunConfig, ReferenceFileMatchesBuiltInDefaults) {
   EXPECT_TRUE(near(c.pdr.detector.adaptive_horizon_s, d.detector.adaptive_horizon_s));
   EXPECT_TRUE(near(c.pdr.detector.min_stance_s, d.detector.min_stance_s));
   EXPECT_TRUE(near(c.pdr.detector.velocity_gate_chi2, d.detector.velocity_gate_chi2));
-  EXPECT_TRUE(near(c.pdr.detector.override_s, d.detector.override_s));
+  EXPECT_TRUE(near(c.pdr.detector.stance_motion_window_s, d.detector.stance_motion_window_s));
+  EXPECT_TRUE(near(c.pdr.detector.stance_max_velocity_mps, d.detector.stance_max_velocity_mps));
   EXPECT_TRUE(near(c.pdr.filter.gravity_mps2, d.filter.gravity_mps2));
   EXPECT_TRUE(near(c.pdr.filter.accel_noise_mps2, d.filter.accel_noise_mps2));
   EXPECT_TRUE(near(c.pdr.filter.gyro_noise_rad_s, d.filter.gyro_noise_rad_s));

@@ -18,7 +18,6 @@ struct RunOptions {
 };
 
 void print_summary(std::FILE* out, const RunRequest& req, const RunSummary& s) {
-  const auto& t = s.pdr.timing;
   std::fprintf(out, "input      %s (%s)\n", req.input.c_str(), req.profile.name.c_str());
   std::fprintf(out, "duration   %.1f s, %llu samples\n", s.duration_s, static_cast<unsigned long long>(s.samples));
   std::fprintf(out, "footfalls  %llu\n", static_cast<unsigned long long>(s.footfalls));
@@ -29,13 +28,6 @@ void print_summary(std::FILE* out, const RunRequest& req, const RunSummary& s) {
                s.pdr.rolling_height_sigma_m);
   std::fprintf(out, "speed      %.0f samples/s (%.3f s wall)\n", s.samples_per_s, s.wall_s);
   if (!req.output.empty() && req.output != "-") std::fprintf(out, "track      %s\n", req.output.c_str());
-  if (s.rows_skipped) std::fprintf(out, "warning    %llu bad rows skipped; first: %s\n",
-                                  static_cast<unsigned long long>(s.rows_skipped), s.first_skip_reason.c_str());
-  if (t.duplicate_rows || t.repeated_timestamps || t.gaps || t.time_reversals)
-    std::fprintf(out, "timing     %llu duplicate rows dropped, %llu repeated timestamps, %llu gaps (longest %.1f ms), %llu time reversals\n",
-                static_cast<unsigned long long>(t.duplicate_rows), static_cast<unsigned long long>(t.repeated_timestamps),
-                static_cast<unsigned long long>(t.gaps), 1e3 * t.longest_gap_s,
-                static_cast<unsigned long long>(t.time_reversals));
   if (!s.aids.empty() || s.context_switches) {
     std::string names;
     for (const auto& a : s.aids) names += (names.empty() ? "" : ", ") + a;
@@ -47,12 +39,7 @@ void print_summary(std::FILE* out, const RunRequest& req, const RunSummary& s) {
     std::fprintf(out, "aid %-6s %llu of %llu footfalls with a heading, %llu flagged disturbed; last: %s\n", a.instance.c_str(),
                  static_cast<unsigned long long>(a.spoke), static_cast<unsigned long long>(a.footfalls),
                  static_cast<unsigned long long>(a.disturbed), a.last_status.c_str());
-  if (s.pdr.saturated_samples)
-    std::fprintf(out, "warning    %llu samples with the gyro at its range limit\n",
-                static_cast<unsigned long long>(s.pdr.saturated_samples));
-  if (s.samples > 0 && s.pdr.samples_navigated == 0)
-    std::fprintf(out, "warning    the sensor was never still for %.2f s: no initial alignment, no track\n",
-                req.config.pdr.alignment.duration_s);
+  for (const auto& w : s.warnings) std::fprintf(out, "warning    %s\n", w.c_str());
 }
 
 void print_json(std::FILE* out, const RunRequest& req, const RunSummary& s) {
@@ -96,6 +83,9 @@ void print_json(std::FILE* out, const RunRequest& req, const RunSummary& s) {
         .field("disturbed", a.disturbed)
         .field("last_status", a.last_status)
         .end_object();
+  w.end_array();
+  w.key("warnings").begin_array();
+  for (const auto& line : s.warnings) w.value(line);
   w.end_array();
   w.field("track", req.output).end_object();
   std::fprintf(out, "%s\n", w.str().c_str());
@@ -146,6 +136,10 @@ void add_run_command(CLI::App& app) {
     // With the track on stdout, the summary goes to stderr.
     std::FILE* out = opt->output == "-" ? stderr : stdout;
     (opt->json ? print_json : print_summary)(out, req, s);
+    // Nothing to navigate on is a failed run, not an empty success.
+    if (s.samples > 0 && s.pdr.samples_navigated == 0)
+      throw std::runtime_error(opt->input + ": no stance found in " + std::to_string(s.samples) +
+                               " samples: the sensor was never still, nothing tracked");
   });
 }
 

@@ -66,6 +66,10 @@ void ErrorStateFilter::add_attitude_variance(double variance_rad2) {
   for (int i = 0; i < 3; ++i) p_(kAtt + i, kAtt + i) += variance_rad2;
 }
 
+void ErrorStateFilter::add_velocity_variance(double variance_m2_s2) {
+  for (int i = 0; i < 3; ++i) p_(kVel + i, kVel + i) += variance_m2_s2;
+}
+
 void ErrorStateFilter::add_attitude_variance(const Eigen::Vector3d& axis_world, double variance_rad2) {
   p_.block<3, 3>(kAtt, kAtt).noalias() += variance_rad2 * axis_world * axis_world.transpose();
 }

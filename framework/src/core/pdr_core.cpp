@@ -60,7 +60,9 @@ void PdrCore::start(const AlignmentResult& a) {
   const double rate = a.nominal_dt_s > 0 ? 1.0 / a.nominal_dt_s : 100.0;
   detector_.emplace(params_.detector, rate, g);
   window_ = detector_->window_samples();
-  override_run_ = static_cast<std::uint32_t>(std::max(1.0, std::round(params_.detector.override_s * rate)));
+  motion_ring_.assign(static_cast<std::size_t>(std::max(0.0, std::round(params_.detector.stance_motion_window_s * rate))),
+                      MotionStep{});
+  motion_filled_ = 0;
   ring_.assign(window_, Pending{});
   ring_gyro_.assign(2 * window_, Eigen::Vector3d::Zero());
   ring_accel_.assign(2 * window_, Eigen::Vector3d::Zero());
@@ -94,8 +96,8 @@ bool PdrCore::navigate(const ImuSample& sample, double dt) {
   if (pushed_ < static_cast<std::uint64_t>(window_)) return false;
   const std::size_t first = pushed_ % window_;  // oldest sample of the window
   decision_ = detector_->decide(detector_->statistic(&ring_gyro_[first], &ring_accel_[first], 1));
-  still_run_ = decision_.still ? still_run_ + 1 : 0;
-  if (decision_.still && !in_stance_ && still_run_ < override_run_) decision_.still = velocity_consistent_with_rest();
+  if (decision_.still && !in_stance_) decision_.still = velocity_consistent_with_rest();
+
   bool closed = false;
   // The first window's older half is never a window centre: it takes the first decision.
   if (pushed_ == static_cast<std::uint64_t>(window_))
@@ -188,24 +190,34 @@ bool PdrCore::process(const Pending& p, bool still) {
   prev_gyro_ = gyro;
   prev_accel_ = accel;
 
+  if (still && in_stance_ && moving_in_stance(p)) {
+    // Slow, not still: the stance ended where the undone window began.
+    still = false;
+    ++stats_.slow_motions;
+    take_back_stance_updates();
+    stance_t1_ = std::min(stance_t1_, motion_window_t0_);
+  }
   if (still) {
     ++stats_.still_samples;
     const auto& f = params_.filter;
     const double w = gyro.norm();
     // The rolling contact: the foot rolls over its sole, so the sensor moves at h (w_y, -w_x)
     // (error_state_filter.hpp). What that leaves out grows with |w| (the lever arm), and with
-    // any acceleration: a foot that accelerates by | |f| - g | is not just rolling, and within
-    // the detector's window it can gain that times the window of velocity.
+    // any acceleration: a foot whose specific force differs from gravity by | |f| - g | is not
+    // just rolling, and over the time a slow motion lasts unseen by SHOE (the motion window)
+    // it gains that much velocity, which the update must not erase.
     const Eigen::Vector3d w_world = ins_.rotation() * gyro;
     const Eigen::Vector3d roll(w_world.y(), -w_world.x(), 0.0);
     const double accel_dev = std::abs(accel.norm() - ins_.gravity());
     const Eigen::Vector3d sv =
-        Eigen::Vector3d::Constant(f.zupt_noise_mps + f.zupt_lever_arm_m * w + params_.detector.window_s * accel_dev);
+        Eigen::Vector3d::Constant(f.zupt_noise_mps + f.zupt_lever_arm_m * w + params_.detector.stance_motion_window_s * accel_dev);
     const bool rest = stats_.footfalls == 0 || (in_stance_ && p.s.t - stance_t0_ >= f.zaru_min_stance_s);
     // While a walker stands (after the first footfall), every correction fixes drift that
     // happened before: the foot does not move. Counted apart, see Footfall::rest_*.
     const bool standing = rest && stats_.footfalls > 0;
-    apply(filter_.rolling_contact_update(ins_.state().v, roll, rolling_height_, sv), standing);
+    const ErrorStateFilter::Vector dx = filter_.rolling_contact_update(ins_.state().v, roll, rolling_height_, sv);
+    apply(dx, standing);
+    note_stance_update(p, dx);
     if (f.zaru && rest) {
       accumulate_rest_rate(p, gyro, standing);
     } else {
@@ -215,10 +227,55 @@ bool PdrCore::process(const Pending& p, bool still) {
     record(p, true);
   } else {
     rest_block_ = RestRateBlock{};
+    motion_filled_ = 0;
+    motion_sum_.setZero();
     record(p, false);
     if (in_stance_) closed = close_stance(true);
   }
   return closed;
+}
+
+bool PdrCore::moving_in_stance(const Pending& p) {
+  // The stance's updates keep the velocity at its rolling value; a foot moving slowly pushes
+  // them all one way. Their velocity corrections, summed over the last window (after the
+  // stance's first convergence), are the velocity the foot gained.
+  // Checked once the stance has lasted a window: longer than a walking or running stance,
+  // whose rolling ends the rolling contact models, so only a foot that stands and then
+  // moves slowly is caught.
+  const std::size_t n = motion_ring_.size();
+  if (n == 0 || p.s.t - stance_t0_ < params_.detector.stance_motion_window_s) return false;
+  return motion_filled_ > 0 && motion_sum_.norm() > params_.detector.stance_max_velocity_mps;
+}
+
+void PdrCore::note_stance_update(const Pending& p, const ErrorStateFilter::Vector& dx) {
+  const std::size_t n = motion_ring_.size();
+  if (n == 0 || p.s.t - stance_t0_ < kStanceSettleS) return;
+  MotionStep& slot = motion_ring_[motion_next_];
+  if (motion_filled_ == n) motion_sum_ -= slot.dx.segment<3>(ErrorStateFilter::kVel);
+  slot = MotionStep{dx, p.s.t};
+  motion_sum_ += dx.segment<3>(ErrorStateFilter::kVel);
+  motion_next_ = (motion_next_ + 1) % n;
+  motion_filled_ = std::min(motion_filled_ + 1, n);
+}
+
+void PdrCore::take_back_stance_updates() {
+  // The window's updates were wrong (the foot was moving): undo them, state and biases, so
+  // the INS carries on with the motion they absorbed (to first order: the propagation in
+  // between used the corrected state).
+  using F = ErrorStateFilter;
+  const std::size_t n = motion_ring_.size();
+  F::Vector sum = F::Vector::Zero();
+  const std::size_t oldest = (motion_next_ + n - motion_filled_) % n;
+  motion_window_t0_ = motion_ring_[oldest].t;
+  for (std::size_t i = 0; i < motion_filled_; ++i) sum += motion_ring_[(oldest + i) % n].dx;
+  apply(-sum);
+  // The velocity is the free-inertial one again over the window: its uncertainty grows as
+  // the accelerometer noise says (not by the size of what was given back, which would open
+  // the velocity gate to the very motion just found).
+  filter_.add_velocity_variance(params_.filter.accel_noise_mps2 * params_.filter.accel_noise_mps2 *
+                                params_.detector.stance_motion_window_s);
+  motion_filled_ = 0;
+  motion_sum_.setZero();
 }
 
 void PdrCore::record(const Pending& p, bool still) {

@@ -64,6 +64,41 @@ std::unique_ptr<HeadingFusion> make_heading_fusion(const RunRequest& request, Ru
 }
 }  // namespace
 
+std::vector<std::string> run_warnings(const RunRequest& req, const RunSummary& s) {
+  std::vector<std::string> w;
+  auto u = [](std::uint64_t n) { return std::to_string(n); };
+  const auto& t = s.pdr.timing;
+  char buf[256];
+  if (s.rows_skipped) w.push_back(u(s.rows_skipped) + " bad rows skipped; first: " + s.first_skip_reason);
+  if (t.duplicate_rows || t.repeated_timestamps || t.gaps || t.time_reversals) {
+    std::snprintf(buf, sizeof buf,
+                  "timing: %llu duplicate rows dropped, %llu repeated timestamps, %llu gaps (longest %.1f ms), %llu time "
+                  "reversals",
+                  static_cast<unsigned long long>(t.duplicate_rows), static_cast<unsigned long long>(t.repeated_timestamps),
+                  static_cast<unsigned long long>(t.gaps), 1e3 * t.longest_gap_s,
+                  static_cast<unsigned long long>(t.time_reversals));
+    w.push_back(buf);
+  }
+  if (s.pdr.saturated_samples) w.push_back(u(s.pdr.saturated_samples) + " samples with the gyro at its range limit");
+  if (s.samples > 0 && s.pdr.samples_navigated == 0) {
+    std::snprintf(buf, sizeof buf,
+                  "no stance found: the sensor was never still for %.2f s (the zero-velocity detector's test), so "
+                  "nothing could be aligned or tracked",
+                  req.config.pdr.alignment.min_stance_s);
+    w.push_back(buf);
+  } else if (s.pdr.aligned_in_motion) {
+    std::snprintf(buf, sizeof buf,
+                  "the log starts in motion: aligned on the first stance (t = %.2f s); the gyro bias is unknown until "
+                  "the walker stands still",
+                  s.pdr.aligned_at_t);
+    w.push_back(buf);
+  }
+  if (s.pdr.slow_motions)
+    w.push_back(u(s.pdr.slow_motions) + " stances ended by a slow motion of the foot (not still: raised or slid)");
+  if (s.samples_not_passed) w.push_back(u(s.samples_not_passed) + " samples of over-long strides not passed to the aids");
+  return w;
+}
+
 PdrParameters effective_pdr_parameters(const RunConfig& config, const SensorProfile& profile) {
   PdrParameters p = config.pdr;
   // Treat the last half percent of the range as clipped: saturation is rarely exact.
@@ -144,6 +179,7 @@ RunSummary run_pipeline(const RunRequest& request) {
   summary.final_heading_deg = track.last().heading_rad * 180.0 / std::numbers::pi;
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary.samples_per_s = summary.wall_s > 0 ? static_cast<double>(n) / summary.wall_s : 0.0;
+  summary.warnings = run_warnings(request, summary);
   return summary;
 }
 

@@ -237,7 +237,7 @@ FootState FootTrajectory::evaluate(double t) {
   const double dur = std::min(gait_.heel_strike_s, 0.3 * T);
   const double t0 = T - std::min(gait_.foot_flat_s, 0.2 * T) - dur;
   const double tb = tau - t0;
-  if (gait_.heel_strike_g > 0.0 && tb > 0.0 && tb < dur) {
+  if (gait_.heel_strike_g > 0.0 && !A.lift && tb > 0.0 && tb < dur) {
     const double w = 2.0 * std::numbers::pi * gait_.heel_strike_hz;
     const double amp = gait_.heel_strike_g * kG / (w * w);
     const D2 win = windowed(bump, tb, 0.0, dur);

@@ -39,6 +39,26 @@ std::vector<Footstep> FootstepPlanner::plan(const Scenario& sc) {
       last.t_lift += s.duration_s;
       continue;
     }
+    if (s.type == Segment::Type::lift) {
+      // Up and down in place: a swing back to the same spot, no roll, no pitch, no burst.
+      last.clearance_m = s.lift_height_m;
+      last.toe_off_rad = last.heel_strike_rad = last.roll_rad = 0.0;
+      last.forefoot_rocker_s = 0.0;
+      last.lift_pitch = last.pitch;
+      last.vertical = 0;
+      last.lift = true;
+      Footstep f = last;
+      f.t_land = last.t_lift + s.duration_s;
+      f.t_lift = f.t_land + s.rest_s;
+      f.heel_rocker_s = 0.0;
+      f.contact_s = 0.0;
+      f.land_pitch = f.lift_pitch = f.pitch;
+      f.yaw_land = f.yaw_lift = last.yaw_lift;
+      f.context = sc.context_index(s.context);
+      f.lift = false;
+      out.push_back(f);
+      continue;
+    }
     if (s.has_heading) {
       // A corner: turn the shortest way; part of it as a pivot in this stance, the rest in
       // the air during the next swing.

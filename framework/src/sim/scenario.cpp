@@ -224,13 +224,13 @@ void expand_trail(const ConfigNode& n, Segment base, std::vector<Segment>& out) 
 
 void parse_segment(const ConfigNode& n, Scenario& sc, std::string& context, std::vector<Segment>& out) {
   const std::string type =
-      n.choice("type", "", {"straight", "arc", "circle", "waypoints", "trail", "stairs", "stop"});
+      n.choice("type", "", {"straight", "arc", "circle", "waypoints", "trail", "stairs", "stop", "lift"});
   context = n.text("context", context);
   Segment s;
   s.where = n.where();
   s.context = context;
-  if (type != "stop") s.speed_mps = n.number("speed_mps", 0.0, 0.2, 3.0);
-  if (n.has("heading_deg") && type != "waypoints" && type != "trail") {
+  if (type != "stop" && type != "lift") s.speed_mps = n.number("speed_mps", 0.0, 0.2, 3.0);
+  if (n.has("heading_deg") && type != "waypoints" && type != "trail" && type != "lift") {
     s.has_heading = true;
     s.heading_rad = yaw_from_compass_deg(n.number("heading_deg", 0.0, -360.0, 720.0));
   }
@@ -284,6 +284,15 @@ void parse_segment(const ConfigNode& n, Scenario& sc, std::string& context, std:
     s.length_m = s.steps * going;
     s.climb_m = (up ? 1.0 : -1.0) * s.steps * rise;
     out.push_back(s);
+  } else if (type == "lift") {
+    // The instrumented foot raised straight up and put down where it was, `count` times (a
+    // slow foot that is not still: it must give no footfall in the air).
+    s.type = Segment::Type::lift;
+    s.lift_height_m = n.required_number("height_m", 0.05, 1.5);
+    s.duration_s = n.number("duration_s", 2.0, 0.3, 30.0);
+    s.rest_s = n.number("rest_s", 1.0, 0.1, 60.0);
+    const int count = static_cast<int>(n.number("count", 1, 1, 1000));
+    for (int i = 0; i < count; ++i) out.push_back(s);
   } else {
     s.type = Segment::Type::stop;
     s.duration_s = n.required_number("duration_s", 0.1, 86400.0);

@@ -36,6 +36,8 @@ class ErrorStateFilter {
   void propagate(const Eigen::Matrix3d& r_nb, const Eigen::Vector3d& f_world, double dt);
   // Adds variance to the three attitude error states (unmodelled rotation, e.g. gyro clipping).
   void add_attitude_variance(double variance_rad2);
+  // Adds variance to the three velocity error states (motion given back to the INS).
+  void add_velocity_variance(double variance_m2_s2);
   // Adds variance along one world axis (unit vector) of the attitude error.
   void add_attitude_variance(const Eigen::Vector3d& axis_world, double variance_rad2);
 

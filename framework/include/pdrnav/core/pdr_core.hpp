@@ -29,6 +29,7 @@ struct PdrStats {
   std::uint64_t still_samples = 0;      // zero-velocity updates applied
   std::uint64_t footfalls = 0;
   std::uint64_t saturated_samples = 0;  // gyro at its range limit
+  std::uint64_t slow_motions = 0;       // stances ended because the foot moved slowly (not still)
   std::uint64_t alignment_restarts = 0;
   double aligned_at_t = 0.0;
   bool aligned_in_motion = false;       // on a walking stance (the log starts in motion), not in a rest
@@ -88,6 +89,10 @@ class PdrCore {
   // One zero angular rate update per block of a rest (FilterParameters::zaru_block_s).
   void accumulate_rest_rate(const Pending& p, const Eigen::Vector3d& gyro, bool standing);
   void record(const Pending& p, bool still);
+  // A "stance" in which the foot moves slowly (DetectorParameters::stance_motion_window_s).
+  bool moving_in_stance(const Pending& p);
+  void note_stance_update(const Pending& p, const ErrorStateFilter::Vector& dx);
+  void take_back_stance_updates();
   // next_stride: the sample being processed is not part of the stance and starts the next stride.
   bool close_stance(bool next_stride);
 
@@ -111,8 +116,18 @@ class PdrCore {
   std::vector<Eigen::Vector3d> ring_gyro_, ring_accel_;
   std::uint64_t pushed_ = 0;
   ZeroVelocityDetector::Decision decision_;
-  std::uint32_t still_run_ = 0;     // consecutive still decisions of the detector
-  std::uint32_t override_run_ = 0;  // still_run_ that overrides the velocity prior
+  // The stance's updates over the last stance_motion_window_s (after kStanceSettleS).
+  struct MotionStep {
+    ErrorStateFilter::Vector dx = ErrorStateFilter::Vector::Zero();
+    double t = 0.0;
+  };
+  // A stance's first updates remove what the swing left (its velocity error, the foot's
+  // last motion): that is what they are for, not a sign of motion.
+  static constexpr double kStanceSettleS = 0.1;
+  std::vector<MotionStep> motion_ring_;
+  std::size_t motion_next_ = 0, motion_filled_ = 0;
+  Eigen::Vector3d motion_sum_ = Eigen::Vector3d::Zero();  // of their velocity corrections
+  double motion_window_t0_ = 0.0;
 
   // Previous navigated sample (bias-corrected).
   Eigen::Vector3d prev_gyro_ = Eigen::Vector3d::Zero();

@@ -32,11 +32,18 @@ struct DetectorParameters {
   double min_stance_s = 0.03;          // shorter still periods are not footfalls
   // Velocity prior (after Wahlstrom et al. 2019): SHOE cannot tell a foot that coasts through
   // mid-swing without turning from one at rest. A new stance is accepted only while the INS
-  // velocity is consistent with zero, v^T (P_vv + R)^-1 v <= velocity_gate_chi2, or once the
-  // detector has insisted for override_s. As P_vv grows after a missed stance the gate
-  // opens by itself, so a drifted velocity cannot lock the ZUPT out. 0 disables the gate.
+  // velocity is consistent with zero, v^T (P_vv + R)^-1 v <= velocity_gate_chi2. As P_vv grows
+  // after a missed stance the gate opens by itself, so a drifted velocity cannot lock the ZUPT
+  // out. 0 disables the gate.
   double velocity_gate_chi2 = 16.0;
-  double override_s = 0.08;
+  // A stance needs a foot that is still, not slow: a foot raised or slid slowly is as quiet to
+  // SHOE as one at rest, and the updates would erase its motion. Once a stance has lasted
+  // stance_motion_window_s, the velocity the accelerometers say the sensor gained over the
+  // last window (the free-inertial velocity change) must stay below stance_max_velocity_mps,
+  // the fastest a foot on the ground moves (its rolling); beyond it the stance ends and the
+  // motion the updates absorbed in that window is given back to the INS. 0 disables it.
+  double stance_motion_window_s = 0.5;
+  double stance_max_velocity_mps = 0.2;
 };
 
 struct FilterParameters {

@@ -54,7 +54,14 @@ struct RunSummary {
   std::uint64_t samples_not_passed = 0;  // samples beyond the per-stride buffer for aids
   std::vector<std::string> aids;         // loaded instance names
   std::vector<AidSummary> aid_summaries; // in the order of aids
+  // One line each for what a user should know about this run (skipped rows, timing faults,
+  // a clipping gyro, an alignment in motion, no stance at all, ...): the text summary and
+  // --json both carry them.
+  std::vector<std::string> warnings;
 };
+
+// The warnings of a finished run (RunSummary::warnings), from its figures.
+std::vector<std::string> run_warnings(const RunRequest& request, const RunSummary& summary);
 
 // Runs the whole pipeline. Errors in the input throw InputError after the track rows written
 // so far have been flushed and the file closed.

@@ -34,6 +34,7 @@ struct Footstep {
   // The swing leaving this footstep (unused for the last one):
   double clearance_m = 0.0, toe_off_rad = 0.0, heel_strike_rad = 0.0, roll_rad = 0.0;
   int vertical = 0;  // 0 slope: height follows the progress; +1 stairs up (early); -1 down (late)
+  bool lift = false; // the swing is a lift in place (no heel-strike burst)
 };
 
 class FootstepPlanner {

@@ -126,7 +126,7 @@ struct AnomalySpec {
 };
 
 struct Segment {
-  enum class Type { line, arc, stairs, stop };
+  enum class Type { line, arc, stairs, stop, lift };
   Type type = Type::line;
   std::string context;
   std::string where;
@@ -137,7 +137,9 @@ struct Segment {
   double climb_m = 0.0;
   double curvature = 0.0;    // arc: 1/m, positive counter-clockwise (left)
   int steps = 0;             // stairs
-  double duration_s = 0.0;   // stop
+  double duration_s = 0.0;   // stop; lift: each raise and lower
+  double lift_height_m = 0.0;  // lift: the foot raised this high and put down where it was
+  double rest_s = 0.0;       // lift: standing between lifts
   bool calibration = false;  // a calibration circle
 };
 
