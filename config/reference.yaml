@@ -58,7 +58,8 @@ pdr:
     initial_tilt_sigma_deg: 1.0  # initial roll/pitch uncertainty, deg
     initial_heading_sigma_deg: 0.1   # initial heading uncertainty (relative heading), deg
     initial_accel_bias_sigma_mps2: 0.05  # initial accelerometer bias uncertainty, m/s^2
-    initial_gyro_bias_sigma_deg_s: 0.5   # gyro bias prior (it starts at 0; MEMS turn-on bias), deg/s
+    initial_gyro_bias_sigma_deg_s: 0.1   # gyro bias prior (it starts at 0; a calibrated MEMS IMU's turn-on bias), deg/s;
+                                         # a sensor profile's gyro_bias_deg_s replaces it
 
 # Where and when (optional): the site's IGRF-14 field is offered to every heading aid
 # (declination for true headings; field strength and dip as the disturbance reference).

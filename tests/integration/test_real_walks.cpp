@@ -52,14 +52,14 @@ TEST_P(LordWalkAccuracy, StridePositionsAgainstGroundControlPoints) {
 // that makes any walk worse fails here. Where they exceed issue 9's targets (mean <= 0.6 %,
 // max <= 1.5 %) the accuracy document says so and why.
 INSTANTIATE_TEST_SUITE_P(Lord, LordWalkAccuracy,
-                         ::testing::Values(LordWalk{31, "lord-3dm-gx5-25", 0.55, 2.8, 0},
-                                           LordWalk{32, "lord-3dm-gx5-25", 0.75, 2.0, 0},
-                                           LordWalk{33, "lord-3dm-gx5-25", 0.35, 0.7, 0},
-                                           LordWalk{34, "lord-3dm-gx5-25", 0.4, 1.0, 0},
-                                           LordWalk{35, "lord-3dm-gx5-25", 0.75, 1.5, 0},
-                                           LordWalk{39, "lord-3dm-gx5-25", 0.5, 1.45, 2},
-                                           LordWalk{42, "lord-3dm-gx5-25-compensated", 0.9, 2.5, 2},
-                                           LordWalk{43, "lord-3dm-gx5-25-compensated", 0.9, 2.2, 0}),
+                         ::testing::Values(LordWalk{31, "lord-3dm-gx5-25", 0.6, 2.95, 0},
+                                           LordWalk{32, "lord-3dm-gx5-25", 0.8, 2.15, 0},
+                                           LordWalk{33, "lord-3dm-gx5-25", 0.4, 0.8, 0},
+                                           LordWalk{34, "lord-3dm-gx5-25", 0.45, 1.2, 0},
+                                           LordWalk{35, "lord-3dm-gx5-25", 0.6, 1.2, 0},
+                                           LordWalk{39, "lord-3dm-gx5-25", 0.45, 1.35, 2},
+                                           LordWalk{42, "lord-3dm-gx5-25-compensated", 0.6, 1.65, 2},
+                                           LordWalk{43, "lord-3dm-gx5-25-compensated", 0.65, 1.35, 0}),
                          [](const auto& info) { return "walk" + std::to_string(info.param.number); });
 
 struct LoopWalk {

@@ -114,7 +114,12 @@ TEST(PdrCore, StandingStillDoesNotDriftAndLearnsTheGyroBias) {
   core.finish();
   EXPECT_TRUE(core.aligned());
   EXPECT_LT(core.state().p.norm(), 0.01);
-  EXPECT_LT((core.gyro_bias() - bias).norm(), 0.001);
+  // The vertical part from the zero yaw-rate update, within a few blocks; the horizontal part
+  // through the tilt it would cause (slower: the attitude noise is set for a swinging foot).
+  const Eigen::Vector3d err = core.state().q_nb * (core.gyro_bias() - bias);
+  EXPECT_LT(std::abs(err.z()), 1e-4);
+  EXPECT_LT(err.head<2>().norm(), 2e-3);
+  EXPECT_LT(err.head<2>().norm(), 0.5 * bias.norm());
   // Standing still is one long stance: at most one footfall when it closes at the end.
   EXPECT_LE(core.stats().footfalls, 1u);
   EXPECT_GT(core.stats().still_samples, 11000u);

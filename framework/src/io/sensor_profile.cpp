@@ -175,7 +175,8 @@ SensorProfile SensorProfile::load(const std::string& file) {
 
 SensorProfile SensorProfile::from_config(const ConfigNode& node) {
   check_known_keys(node, {"name", "header", "delimiter", "columns", "time_unit", "rate_hz", "gyro_unit",
-                          "accel_unit", "mag_unit", "axes", "gyro_range_deg_s"});
+                          "accel_unit", "mag_unit", "axes", "gyro_range_deg_s",
+                          "gyro_bias_deg_s"});
   SensorProfile p;
   p.name = node.text("name", std::filesystem::path(node.file()).stem().string());
   p.has_header = node.boolean("header", true);
@@ -221,6 +222,7 @@ SensorProfile SensorProfile::from_config(const ConfigNode& node) {
   if (!node.has("gyro_unit")) node.fail("gyro_unit", "required: one of rad/s, deg/s");
   p.gyro_to_rad_s = node.choice("gyro_unit", "rad/s", {"rad/s", "deg/s"}) == "deg/s" ? std::numbers::pi / 180.0 : 1.0;
   p.gyro_range_rad_s = node.number("gyro_range_deg_s", 0.0, 0.0, 1e5) * std::numbers::pi / 180.0;
+  p.gyro_bias_rad_s = node.number("gyro_bias_deg_s", 0.0, 0.0, 100.0) * std::numbers::pi / 180.0;
   if (!node.has("accel_unit")) node.fail("accel_unit", "required: one of m/s^2, g");
   p.accel_to_m_s2 = node.choice("accel_unit", "m/s^2", {"m/s^2", "g"}) == "g" ? kStandardGravity : 1.0;
   if (p.mag) {

@@ -103,6 +103,7 @@ PdrParameters effective_pdr_parameters(const RunConfig& config, const SensorProf
   PdrParameters p = config.pdr;
   // Treat the last half percent of the range as clipped: saturation is rarely exact.
   if (profile.gyro_range_rad_s > 0) p.filter.gyro_saturation_rad_s = 0.995 * profile.gyro_range_rad_s;
+  if (profile.gyro_bias_rad_s > 0) p.filter.initial_gyro_bias_sigma_rad_s = profile.gyro_bias_rad_s;
   return p;
 }
 

@@ -89,8 +89,12 @@ struct FilterParameters {
   double initial_tilt_sigma_rad = 1.0 * std::numbers::pi / 180.0;
   double initial_heading_sigma_rad = 0.1 * std::numbers::pi / 180.0;
   double initial_accel_bias_sigma_mps2 = 0.05;
-  // The gyro bias starts at zero (initial_alignment.hpp) with this prior: MEMS turn-on bias.
-  double initial_gyro_bias_sigma_rad_s = 0.5 * std::numbers::pi / 180.0;
+  // The gyro bias starts at zero (initial_alignment.hpp) with this prior: the turn-on bias of
+  // the factory-calibrated MEMS IMUs foot-mounted locators use (a few hundredths to a tenth of
+  // a deg/s). Much looser lets the first stances after a start in motion "explain" their
+  // velocity error with a bias of degrees per second; a sensor profile may state its own
+  // (gyro_bias_deg_s).
+  double initial_gyro_bias_sigma_rad_s = 0.1 * std::numbers::pi / 180.0;
 };
 
 struct PdrParameters {

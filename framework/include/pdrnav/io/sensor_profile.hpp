@@ -34,6 +34,9 @@ struct SensorProfile {
   // Full-scale gyro range (gyro_range_deg_s in the file; 0 = unknown). Samples at the limit
   // are clipped, which the PDR core accounts for.
   double gyro_range_rad_s = 0.0;
+  // The gyro's turn-on bias, 1-sigma (gyro_bias_deg_s; 0 = unknown: the filter's default
+  // prior, pdr.filter.initial_gyro_bias_sigma_deg_s).
+  double gyro_bias_rad_s = 0.0;
   // v_FLU = axes_to_flu * v_sensor; a signed permutation or any rotation.
   Eigen::Matrix3d axes_to_flu = Eigen::Matrix3d::Identity();
 

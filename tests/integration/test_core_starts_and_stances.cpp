@@ -1,0 +1,222 @@
+// The PDR core where the foundation failed on unseen data (issue 9): a log that starts in
+// motion, high sample rates, a foot raised and lowered in place (slow, not still), a log with
+// no stance at all, and the rolling foot whose stance motion a plain ZUPT erases.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_runner.hpp"
+#include "pdrnav/eval/ground_truth.hpp"
+#include "pdrnav/eval/scoring.hpp"
+#include "pdrnav/eval/track_file.hpp"
+#include "scratch_dir_test.hpp"
+
+namespace pdrnav::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kConfig = PDRNAV_CONFIG_DIR;
+const std::string kData = PDRNAV_TEST_DATA_DIR;
+
+class CoreStarts : public ScratchDirTest {
+ protected:
+  std::string cli(const std::string& args, int expect_status = 0) {
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.status, expect_status) << args << "\n" << r.output;
+    return r.output;
+  }
+  std::string simulate(const std::string& scenario_path, int seed, double rate_hz) {
+    const std::string out = (dir_ / ("sim_" + std::to_string(seed) + "_" + std::to_string(static_cast<int>(rate_hz)))).string();
+    cli("simulate --scenario '" + scenario_path + "' --output '" + out + "' --seed " + std::to_string(seed) +
+        " --rate " + std::to_string(rate_hz) + " --json");
+    return out;
+  }
+  std::string run(const std::string& input, const std::string& track, const std::string& extra = "",
+                  const std::string& config = kConfig + "/pdr-only.yaml") {
+    return cli("run --config '" + config + "' --input '" + input + "' --output '" + track + "' --no-progress --json " + extra);
+  }
+};
+
+// Lines of a text file.
+std::vector<std::string> lines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> out;
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+double first_number(const std::string& line) { return std::stod(line.substr(0, line.find(','))); }
+
+// A real walk cut in mid-swing, after its first footfalls: tracked from its first stance, and
+// as well as the whole walk from there (the GCPs re-based on the first stride after the cut).
+TEST_F(CoreStarts, WalkCutInMidSwingIsTrackedFromItsFirstStance) {
+  const std::string canonical = (dir_ / "walk32.csv").string();
+  cli("convert --input '" + kData + "/lord-3dm-gx5-25/SensorConnectData_32.csv.gz' --sensor lord-3dm-gx5-25 --output '" +
+      canonical + "'");
+  // 5.3 s is mid-swing between the stances that end at 4.87 s and 6.03 s (strides 4 and 5).
+  const double cut = 5.3;
+  {
+    const auto all = lines(canonical);
+    std::ofstream out((dir_ / "cut.csv").string());
+    out << all.front() << "\n";
+    for (std::size_t i = 1; i < all.size(); ++i)
+      if (first_number(all[i]) >= cut) out << all[i] << "\n";
+  }
+  const std::string track = (dir_ / "cut_track.csv").string();
+  const std::string json = run((dir_ / "cut.csv").string(), track);
+  EXPECT_NE(json.find("the log starts in motion: aligned on the first stance"), std::string::npos) << json;
+  EXPECT_GT(json_number(json, "footfalls"), 50.0) << json;
+  EXPECT_LT(json_number(json, "aligned_at_s"), 6.1);  // the stance that ends stride 5 at 6.03 s
+
+  // The GCPs from stride 5 on, stride 5 the new start.
+  const auto gcp = lines(kData + "/lord-3dm-gx5-25/SensorConnectData_32_GCP.csv");
+  const auto times = lines(kData + "/lord-3dm-gx5-25/SensorConnectData_32_strideIndex_timestamp_gcpX_gcpY.csv");
+  std::ofstream g((dir_ / "cut_GCP.csv").string()), t((dir_ / "cut_times.csv").string());
+  g << gcp.front() << "\n";
+  t << times.front() << "\n";
+  for (std::size_t i = 1 + 5; i < gcp.size(); ++i) {
+    g << (i - 1 - 5) << gcp[i].substr(gcp[i].find(',')) << "\n";
+    t << times[i] << "\n";
+  }
+  g.close();
+  t.close();
+  const auto truth = eval::read_gcp_ground_truth((dir_ / "cut_GCP.csv").string(), (dir_ / "cut_times.csv").string());
+  const eval::GcpScore score = eval::score_gcp(eval::read_track_csv(track), truth);
+  std::printf("[ figures  ] walk 32 from %.1f s (mid-swing): %zu strides, %zu missed, mean %.2f %% max %.2f %% of %.1f m, "
+              "stride ratio %.4f\n",
+              cut, score.strides, score.missed, score.mean_pct, score.max_pct, score.distance_m,
+              score.stride_stats.stride_ratio_median);
+  EXPECT_LE(score.missed, 1u);
+  EXPECT_NEAR(score.stride_stats.stride_ratio_median, 1.0, 0.01);
+  // Without a rest the gyro bias is unknown (this unit's is about -0.3 deg/s about the
+  // vertical, learnt in the rest the whole walk starts with), so the heading drifts: 2.7 %
+  // mean here against 0.74 % for the whole walk.
+  double walked = 0.0, worst = 0.0;
+  for (const auto& r : score.stride_stats.rows)
+    if ((walked = r.distance_m) <= 20.0) worst = std::max(worst, r.error_m);
+  std::printf("[ figures  ] ... largest error over the first 20 m: %.2f m\n", worst);
+  EXPECT_LT(worst, 1.0);
+  EXPECT_GT(walked, 70.0);
+  EXPECT_LT(score.mean_pct, 4.0);
+}
+
+// The alignment's stillness is the detector's own test, so high rates (where per-sample gyro
+// noise is larger) align and track like 200 Hz.
+TEST_F(CoreStarts, HighSampleRatesAreTracked) {
+  for (double rate : {400.0, 1000.0}) {
+    const std::string sim = simulate(kConfig + "/scenarios/short.yaml", 1, rate);
+    const std::string track = sim + "/track.csv";
+    const std::string json = run(sim + "/imu.csv", track);
+    const std::string score = cli("evaluate --truth '" + sim + "' '" + track + "' --align 5 --json");
+    std::printf("[ figures  ] short at %.0f Hz: %s footfalls, missed %.0f, mean %.2f %% max %.2f %%, stride ratio %.4f\n",
+                rate, std::to_string(static_cast<int>(json_number(json, "footfalls"))).c_str(),
+                json_number(score, "missed"), json_number(score, "mean_pct"), json_number(score, "max_pct"),
+                json_number(score, "stride_ratio"));
+    EXPECT_LE(json_number(score, "missed"), 1.0) << rate;
+    EXPECT_LT(json_number(score, "mean_pct"), 1.5) << rate;
+    EXPECT_NEAR(json_number(score, "stride_ratio"), 1.0, 0.01) << rate;
+    fs::remove_all(sim);
+  }
+}
+
+// A log in which the sensor is never still (here: only the swing of one stride, repeated) is a
+// failed run with a one-line reason, not an empty success.
+TEST_F(CoreStarts, NoStanceAtAllIsAnError) {
+  std::ostringstream csv;
+  csv << "t,gx,gy,gz,ax,ay,az\n";
+  for (int k = 0; k < 2000; ++k) {
+    const double t = k * 0.005;
+    csv << t << "," << 3.0 * std::sin(7.0 * t) << ",0.5,0.2," << 2.0 * std::cos(5.0 * t) << ",1.0,"
+        << 9.8 + 4.0 * std::sin(9.0 * t) << "\n";
+  }
+  const std::string input = write("moving.csv", csv.str());
+  const CliRun r = run_cli("run --config '" + kConfig + "/pdr-only.yaml' --input '" + input + "' --output '" +
+                           (dir_ / "t.csv").string() + "' --no-progress --json");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("\"warnings\":[\"no stance found"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("pdrnav: error: " + input + ": no stance found in 2000 samples"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(dir_ / "t.csv"));  // the (empty) track is still written
+}
+
+// A foot raised 0.3-0.65 m and put down in place, again and again: slow, not still. No
+// footfall while it moves, no height drift (issue 9, item 4).
+TEST_F(CoreStarts, FootRaisedAndLoweredInPlaceGivesNoFootfallInTheAir) {
+  const std::string scenario = write("lifts.yaml", R"(name: lifts in place
+start_heading_deg: 0
+gait: {start_still_s: 5, end_still_s: 3}
+segments:
+  - {type: straight, length_m: 6}
+  - {type: lift, count: 8, height_m: 0.3, duration_s: 2.0, rest_s: 0.8}
+  - {type: lift, count: 8, height_m: 0.65, duration_s: 3.0, rest_s: 0.8}
+  - {type: straight, length_m: 6}
+)");
+  const std::string sim = simulate(scenario, 1, 200.0);
+  const std::string track = sim + "/track.csv";
+  run(sim + "/imu.csv", track);
+  // Truth: position at every sample; speed from its differences.
+  std::vector<double> tt, tz, speed;
+  {
+    const auto truth = lines(sim + "/truth.csv");
+    std::vector<double> x, y;
+    for (std::size_t i = 1; i < truth.size(); ++i) {
+      std::stringstream ss(truth[i]);
+      std::string c;
+      std::vector<double> v;
+      for (int k = 0; k < 4 && std::getline(ss, c, ','); ++k) v.push_back(std::stod(c));
+      tt.push_back(v[0]);
+      x.push_back(v[1]);
+      y.push_back(v[2]);
+      tz.push_back(v[3]);
+    }
+    for (std::size_t i = 0; i < tt.size(); ++i) {
+      const std::size_t a = i == 0 ? 0 : i - 1, b = std::min(i + 1, tt.size() - 1);
+      speed.push_back(std::hypot(std::hypot(x[b] - x[a], y[b] - y[a]), tz[b] - tz[a]) / (tt[b] - tt[a]));
+    }
+  }
+  const auto rows = eval::read_track_csv(track);
+  int fast = 0;
+  double worst_z = 0.0;
+  for (const auto& r : rows) {
+    const std::size_t k = std::min<std::size_t>(
+        static_cast<std::size_t>(std::lower_bound(tt.begin(), tt.end(), r.t) - tt.begin()), tt.size() - 1);
+    fast += speed[k] > 0.2;
+    worst_z = std::max(worst_z, std::abs(r.z - tz[k]));
+  }
+  const auto truth_stances = lines(sim + "/footfalls.csv").size() - 1;
+  std::printf("[ figures  ] lifts: %zu footfalls for %zu truth stances, %d while the foot moves > 0.2 m/s, height error "
+              "at most %.2f m\n",
+              rows.size(), truth_stances, fast, worst_z);
+  EXPECT_EQ(fast, 0);
+  EXPECT_LT(worst_z, 0.6);
+  EXPECT_GE(rows.size() + 2, truth_stances);
+  EXPECT_LE(rows.size(), truth_stances + 2);
+}
+
+// The simulated foot rolls over its sole: a plain ZUPT (no rolling contact) makes its strides
+// short, as on real walks; the rolling contact does not, and learns the sensor's height.
+TEST_F(CoreStarts, SimulatedRollingFootShowsTheStrideShortfallOfAPlainZupt) {
+  const std::string sim = simulate(kConfig + "/scenarios/short.yaml", 2, 200.0);
+  const std::string plain = write("plain.yaml", "version: 1\npdr:\n  filter:\n    rolling_height_m: 0\n"
+                                                "    rolling_height_sigma_m: 0\n");
+  run(sim + "/imu.csv", sim + "/plain.csv", "", plain);
+  const std::string rolling = run(sim + "/imu.csv", sim + "/rolling.csv");
+  const double r_plain =
+      json_number(cli("evaluate --truth '" + sim + "' '" + sim + "/plain.csv' --align 5 --json"), "stride_ratio");
+  const double r_rolling =
+      json_number(cli("evaluate --truth '" + sim + "' '" + sim + "/rolling.csv' --align 5 --json"), "stride_ratio");
+  std::printf("[ figures  ] simulated rolling foot: stride ratio plain ZUPT %.4f, rolling contact %.4f (height %.3f m, "
+              "truth 0.07 m)\n",
+              r_plain, r_rolling, json_number(rolling, "rolling_height_m"));
+  EXPECT_LT(r_plain, 0.995);
+  EXPECT_NEAR(r_rolling, 1.0, 0.005);
+  EXPECT_GT(json_number(rolling, "rolling_height_m"), 0.03);
+  EXPECT_LT(json_number(rolling, "rolling_height_m"), 0.09);
+}
+
+}  // namespace
+}  // namespace pdrnav::testing
