@@ -35,7 +35,7 @@ pdr:
     stance_motion_window_s: 0.5  # a stance this long must show a still foot: over the last window ... (0 = off), s
     stance_max_velocity_mps: 0.2 # ... the accelerometers' velocity change stays below this (a rolling foot's), else it is a slow motion, m/s
 
-  filter:                        # 15-state error-state EKF [position, velocity, attitude, accel bias, gyro bias]
+  filter:                        # 16-state error-state EKF [position, velocity, attitude, accel bias, gyro bias, rolling height]
     gravity_mps2: 9.80665        # local gravity; 0 = the |f| measured during alignment
     accel_noise_mps2: 0.08       # accelerometer white noise (inflated over the datasheet), m/s^2
     gyro_noise_deg_s: 0.5        # gyro white noise (inflated), deg/s

@@ -12,8 +12,8 @@ scenarios=("$@")
 [ ${#scenarios[@]} -gt 0 ] || scenarios=(short trail)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-echo "| scenario | seed | distance | mean | max | final | heading RMS | heading max |"
-echo "|---|---|---|---|---|---|---|---|"
+echo "| scenario | seed | distance | mean | max | final | heading RMS | heading max | stride ratio | similarity scale |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
 for sc in "${scenarios[@]}"; do
   for seed in $seeds; do
     dir="$work/$sc-$seed"
@@ -22,8 +22,8 @@ for sc in "${scenarios[@]}"; do
     "$pdrnav" evaluate --truth "$dir" "$dir/track.csv" --align 5 --json | python3 -c '
 import json, sys
 d = json.load(sys.stdin)
-print("| %s | %s | %.0f m | %.2f %% (%.1f m) | %.2f %% (%.1f m) | %.2f %% | %.1f deg | %.1f deg |" % (
+print("| %s | %s | %.0f m | %.2f %% (%.1f m) | %.2f %% (%.1f m) | %.2f %% | %.1f deg | %.1f deg | %.4f | %.4f |" % (
     sys.argv[1], sys.argv[2], d["distance_m"], d["mean_pct"], d["mean_m"], d["max_pct"], d["max_m"],
-    d["final_pct"], d["heading_rms_deg"], d["heading_max_deg"]))' "$sc" "$seed"
+    d["final_pct"], d["heading_rms_deg"], d["heading_max_deg"], d["stride_ratio"], d["similarity_scale"]))' "$sc" "$seed"
   done
 done

@@ -6,12 +6,14 @@
 #   gait: {speed_mps, reference_speed_mps, stride_time_s, stance_fraction, min_stance_s,
 #          max_stance_s, clearance_m, toe_off_pitch_deg, heel_strike_pitch_deg, roll_deg,
 #          heel_strike_g, heel_strike_hz, heel_strike_s, foot_flat_s, turn_pivot_fraction,
-#          start_still_s, end_still_s}
+#          heel_rocker_fraction, forefoot_rocker_fraction, midstance_roll_deg_s,
+#          midstance_roll_fraction, rollover_radius_m, sensor_height_m, sensor_ahead_m,
+#          stance_wobble_deg_s, stance_wobble_hz, start_still_s, end_still_s}
 #   imu: {errors: true, gyro: {...}, accel: {...}}       (defaults: Memsense nIMU)
 #   magnetometer: {errors, noise_uT, hard_iron_uT | hard_iron_sigma_uT, soft_iron_sigma,
 #                  misalignment_deg, range_uT, lsb_uT, sensor_seed (iron and misalignment
 #                  from this seed alone: the same sensor for every --seed)}
-#   segments: list of {type: straight|arc|circle|waypoints|trail|stairs|stop, context, speed_mps, ...}
+#   segments: list of {type: straight|arc|circle|waypoints|trail|stairs|stop|lift, context, speed_mps, ...}
 #   anomalies: list of {type: dipole|dipole_field|rail, name, ...}
 name: short
 seed: 1

@@ -56,7 +56,7 @@ class EvaluateCli : public pdrnav::testing::ScratchDirTest {
 
   // The walk's GCPs rotated (and mirrored) into a navigation frame, one row per stride, with
   // the extra columns a real track has.
-  std::string synthetic_track(int walk, double deg, bool mirror) {
+  std::string synthetic_track(int walk, double deg, bool mirror, double scale = 1.0) {
     const auto truth = read_gcp_ground_truth(gcp_file(walk), strides_file(walk));
     const double a = deg * std::numbers::pi / 180.0;
     const auto path = (dir_ / "track.csv").string();
@@ -65,8 +65,8 @@ class EvaluateCli : public pdrnav::testing::ScratchDirTest {
     out << "t,x,y,z,heading_deg,step_length_m\n";
     for (const auto& s : truth) {
       const double y = mirror ? -s.y : s.y;
-      out << s.t << ',' << std::cos(a) * s.x - std::sin(a) * y << ','
-          << std::sin(a) * s.x + std::cos(a) * y << ",0,0,0.7\n";
+      out << s.t << ',' << scale * (std::cos(a) * s.x - std::sin(a) * y) << ','
+          << scale * (std::sin(a) * s.x + std::cos(a) * y) << ",0,0,0.7\n";
     }
     return path;
   }
@@ -121,6 +121,32 @@ TEST_F(EvaluateCli, MirroredGroundTruthIsDetected) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("\"mirrored\":true"), std::string::npos) << r.output;
   EXPECT_NEAR(json_number(r.output, "max_m"), 0.0, 1e-9);
+}
+
+// Issue 9: strides 2.5 % short show as their ratio and scale, in the JSON, the table and
+// the per-stride file (one row per stride; the heading is right, so its error is 0).
+TEST_F(EvaluateCli, ShortStridesShowInTheRatioAndThePerStrideFile) {
+  const auto track = synthetic_track(32, 25.0, false, 0.975);
+  const auto rows = (dir_ / "strides.csv").string();
+  const auto r = run_cli("evaluate '" + track + "' --gcp '" + gcp_file(32) + "' --per-stride '" + rows + "' --json");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NEAR(json_number(r.output, "stride_ratio"), 0.975, 1e-9);
+  EXPECT_NEAR(json_number(r.output, "similarity_scale"), 0.975, 1e-9);
+  EXPECT_NEAR(json_number(r.output, "stride_heading_rms_deg"), 0.0, 1e-6);
+  std::ifstream in(rows);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "t,distance_m,error_m,stride_m,truth_stride_m,heading_error_deg");
+  int n = 0;
+  while (std::getline(in, line)) ++n;
+  EXPECT_EQ(n, 61);  // 62 GCP rows, the start included
+  const auto table = run_cli("evaluate '" + track + "' --gcp '" + gcp_file(32) + "'");
+  ASSERT_EQ(table.status, 0) << table.output;
+  EXPECT_NE(table.output.find("0.9750"), std::string::npos) << table.output;
+  // An unwritable per-stride file is an error naming it, after the scoring.
+  const auto bad = run_cli("evaluate '" + track + "' --gcp '" + gcp_file(32) + "' --per-stride /nonexistent-dir/s.csv");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.output.find("/nonexistent-dir/s.csv"), std::string::npos) << bad.output;
 }
 
 TEST_F(EvaluateCli, TableAndLoop) {

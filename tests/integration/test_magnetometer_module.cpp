@@ -98,6 +98,24 @@ TEST_F(MagnetometerModule, TrailMeetsTheAccuracyTargetsOnSeveralSeeds) {
   EXPECT_LE(warm_sum, cold_sum);
 }
 
+// Issue 9: two tight circles (1.5 m radius, config/scenarios/yard.yaml) leave 30-45 deg
+// between footfall headings; with one reading per footfall the coverage gate rejected every
+// attempt (largest gap 45.1-45.3 deg on these seeds) and the walk ran unaided. The stance
+// readings at full rate close the gaps: the first circle calibrates.
+TEST_F(MagnetometerModule, TightCirclesCalibrateFromTheStanceReadings) {
+  for (int seed : {1, 2}) {
+    const std::string sim = simulate("yard", seed);
+    fs::remove(calibration_);
+    const std::string score = run_mag(sim, kTrailSite, "mag");
+    std::printf("[ figures  ] yard seed %d: mean %.3f %% max %.3f %%\n", seed, json_number(score, "mean_pct"),
+                json_number(score, "max_pct"));
+    EXPECT_TRUE(fs::exists(calibration_)) << "seed " << seed << ": no circle calibrated";
+    EXPECT_LE(json_number(score, "mean_pct"), 1.0) << seed;
+    EXPECT_LE(json_number(score, "max_pct"), 2.0) << seed;
+    fs::remove_all(sim);
+  }
+}
+
 // Footfalls where the anomaly bends the heading by >= 3 deg or the field by >= 5 uT must be
 // flagged (>= 95 %); clean ones (< 1 deg and < 1 uT) rarely (<= 5 %).
 TEST_F(MagnetometerModule, FlagsTheSimulatedAnomalies) {

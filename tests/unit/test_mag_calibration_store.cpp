@@ -83,6 +83,26 @@ TEST_F(CalibrationStore, RoundTripIsExactToThePrintedPrecision) {
   EXPECT_EQ(slurp(file_), first);
 }
 
+// Issue 9: the fit's quality figures travel with it, so the next walk can tell whether its
+// own fit is better; the footfalls behind it are one of them (absent in older files: 0).
+TEST_F(CalibrationStore, FootfallsRoundTripAndMayBeAbsent) {
+  StoredCalibration v = sample();
+  v.calibration.stats.points = 136;
+  v.calibration.stats.footfalls = 17;
+  save_calibration(file_, v);
+  const LoadResult r = load_calibration(file_);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.value->calibration.stats.footfalls, 17u);
+  EXPECT_EQ(r.value->calibration.stats.points, 136u);
+  expect_printed_equal(r.value->calibration.heading_sigma_rad(), v.calibration.heading_sigma_rad());
+  v.calibration.stats.footfalls = 0;
+  save_calibration(file_, v);
+  EXPECT_EQ(slurp(file_).find("footfalls"), std::string::npos);
+  const LoadResult old = load_calibration(file_);
+  ASSERT_TRUE(old.ok()) << old.message;
+  EXPECT_EQ(old.value->calibration.stats.footfalls, 0u);
+}
+
 TEST_F(CalibrationStore, WithoutSiteLoads) {
   StoredCalibration v = sample();
   v.origin.site.reset();

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <random>
 #include <string>
@@ -265,4 +266,62 @@ TEST(MagModule, RestCorrectionIsSharedByTimeSinceTheLastReading) {
   // estimate caught); with it, within the bias estimate's own error.
   std::printf("[ figures  ] heading error after the stop: %.2f deg\n", wrap_pi(out.heading_rad - w.true_heading) / kDeg);
   EXPECT_LT(std::abs(wrap_pi(out.heading_rad - w.true_heading)), 1.0 * kDeg);
+}
+
+// Issue 9: a saved calibration is replaced only by a better fit, or when a turn shows it
+// wrong (the boot's iron changed); a worse fit of the same iron leaves the file as it was.
+TEST(MagModule, SavedCalibrationIsReplacedOnlyByABetterFitOrWhenShownWrong) {
+  const std::string file = ::testing::TempDir() + "/pdrnav_mag_keep_" + std::to_string(::getpid()) + ".yaml";
+  std::remove(file.c_str());
+  ModuleParams p;
+  p.calibration_file = file;
+  auto slurp = [&] {
+    std::ifstream in(file);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  // One walk: a circle of 18 footfalls; returns the module's log.
+  auto walk = [&](double noise_uT, const Eigen::Vector3d& hard_iron) {
+    std::vector<std::string> log;
+    auto m = make(p, &log);
+    Walker w;
+    w.noise_uT = noise_uT;
+    w.h = hard_iron;
+    for (int k = 0; k < 18; ++k) m.on_footfall(w.step(22.5 * kDeg));
+    EXPECT_TRUE(m.calibrated());
+    return log;
+  };
+  auto said = [](const std::vector<std::string>& log, const std::string& what) {
+    for (const auto& l : log)
+      if (l.find(what) != std::string::npos) return true;
+    return false;
+  };
+  const Eigen::Vector3d h{8.0, -5.0, 3.0};
+  walk(0.2, h);
+  const std::string first = slurp();
+  ASSERT_FALSE(first.empty());
+  const double q_first = load_calibration(file).value->calibration.heading_sigma_rad();
+
+  // A noisier turn of the same boot fits worse: kept, the file untouched.
+  const auto noisy = walk(0.5, h);
+  EXPECT_TRUE(said(noisy, "kept the current one")) << noisy.back();
+  EXPECT_EQ(slurp(), first);
+
+  // A cleaner turn fits better: it replaces the saved one.
+  const auto clean = walk(0.05, h);
+  EXPECT_TRUE(said(clean, "better than the current one")) << clean.back();
+  const LoadResult better = load_calibration(file);
+  ASSERT_TRUE(better.ok());
+  EXPECT_LT(better.value->calibration.heading_sigma_rad(), q_first);
+  EXPECT_EQ(better.value->calibration.stats.footfalls, 17u);  // the turn's footfalls are in the file
+
+  // The iron moved by 6 uT (a re-mounted unit): the saved fit explains the new turn far
+  // worse than a fresh fit, even a noisier one, and is replaced.
+  const Eigen::Vector3d moved = h + Eigen::Vector3d(6.0, 0.0, 0.0);
+  const auto remounted = walk(0.2, moved);
+  EXPECT_TRUE(said(remounted, "is off on this turn")) << remounted.back();
+  const LoadResult now = load_calibration(file);
+  ASSERT_TRUE(now.ok());
+  const Eigen::Vector2d before_iron = better.value->calibration.hard_iron_uT;
+  EXPECT_GT((now.value->calibration.hard_iron_uT - before_iron).norm(), 4.0);
+  std::remove(file.c_str());
 }

@@ -81,6 +81,32 @@ TEST(ErrorStateFilter, BlockPropagationEqualsDenseTransition) {
   EXPECT_LT((f.covariance() - expected).cwiseAbs().maxCoeff(), 1e-15 + 1e-12 * expected.cwiseAbs().maxCoeff());
 }
 
+// The rolling-contact update's block arithmetic is the textbook Kalman update with
+// H = [0 I 0 0 0 -roll] and z = h roll - v.
+TEST(ErrorStateFilter, RollingContactUpdateEqualsTheDenseKalmanUpdate) {
+  FilterParameters fp;
+  ErrorStateFilter f(fp);
+  f.reset(0.02, 0.01, 0.05, 0.001);
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(0.4, Eigen::Vector3d(-1, 2, 0.5).normalized()).toRotationMatrix();
+  for (int k = 0; k < 80; ++k) f.propagate(r, Eigen::Vector3d(2.0, -1.0, 9.0), 0.005);
+  const ErrorStateFilter::Matrix p0 = f.covariance();
+  const Eigen::Vector3d v(0.12, -0.05, 0.02), roll(1.8, -0.6, 0.0), sigma(0.02, 0.03, 0.04);
+  const double h = 0.07;
+  const ErrorStateFilter::Vector dx = f.rolling_contact_update(v, roll, h, sigma);
+
+  Eigen::Matrix<double, 3, ErrorStateFilter::kStates> hm = Eigen::Matrix<double, 3, ErrorStateFilter::kStates>::Zero();
+  hm.block<3, 3>(0, ErrorStateFilter::kVel).setIdentity();
+  hm.col(ErrorStateFilter::kRollingHeight) = -roll;
+  const Eigen::Matrix3d s = hm * p0 * hm.transpose() + Eigen::Matrix3d(sigma.cwiseAbs2().asDiagonal());
+  const Eigen::Matrix<double, ErrorStateFilter::kStates, 3> k = p0 * hm.transpose() * s.inverse();
+  const ErrorStateFilter::Vector expected_dx = k * (h * roll - v);
+  const ErrorStateFilter::Matrix expected_p = (ErrorStateFilter::Matrix::Identity() - k * hm) * p0;
+  EXPECT_LT((dx - expected_dx).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((f.covariance() - expected_p).cwiseAbs().maxCoeff(), 1e-12 * p0.cwiseAbs().maxCoeff());
+  // The height is learnt from the rolling velocity: a residual along roll moves it.
+  EXPECT_NE(dx(ErrorStateFilter::kRollingHeight), 0.0);
+}
+
 TEST(ErrorStateFilter, ZeroVelocityUpdateRemovesVelocityErrorAndShrinksCovariance) {
   ErrorStateFilter f;
   f.reset(0.02, 0.01, 0.05, 0.001);

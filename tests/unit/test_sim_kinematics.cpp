@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "pdrnav/core/strapdown.hpp"
 #include "pdrnav/sim/foot_trajectory.hpp"
@@ -58,6 +60,38 @@ TEST(SimKinematics, AnalyticDerivativesMatchFiniteDifferences) {
   EXPECT_LT(worst_v, 1e-4);
   EXPECT_LT(worst_a, 2e-2);  // the heel-strike burst has |a'''| ~ 1e5 m/s^4
   EXPECT_LT(worst_w, 1e-4);
+}
+
+// The default gait: the foot rolls over its sole (heel rocker, a slow mid-stance roll with
+// wobble about the floor contact, forefoot rocker), so the sensor is never exactly still.
+// Its derivatives must still agree, and during the truth's stance (foot flat) it moves only
+// as a foot on the floor does: centimetres per second, not the swing's metres.
+TEST(SimKinematics, RollingFootIsConsistentAndSlowWhileFlat) {
+  std::string walk = kWalk;
+  walk.replace(walk.find(", stance_wobble_deg_s: 0"), std::string(", stance_wobble_deg_s: 0").size(), "");
+  const Scenario sc = Scenario::parse(walk, "walk.yaml");
+  FootTrajectory traj(FootstepPlanner::plan(sc), sc.gait);
+  const double h = 1e-5;
+  double worst_v = 0, worst_w = 0, flat_speed = 0, swing_speed = 0, flat_rate = 0;
+  for (double t = 0.0; t < traj.duration() - 2 * h; t += 0.0037) {
+    const FootState s0 = traj.evaluate(t - h), s1 = traj.evaluate(t), s2 = traj.evaluate(t + h);
+    worst_v = std::max(worst_v, ((s2.p - s0.p) / (2 * h) - s1.v).norm());
+    const Eigen::Matrix3d dr = s1.r_nb.transpose() * (s2.r_nb - s0.r_nb) / (2 * h);
+    worst_w = std::max(worst_w, (Eigen::Vector3d(dr(2, 1), dr(0, 2), dr(1, 0)) - s1.omega_b).norm());
+    if (s1.stance) {
+      flat_speed = std::max(flat_speed, s1.v.norm());
+      flat_rate = std::max(flat_rate, s1.omega_b.norm());
+    } else {
+      swing_speed = std::max(swing_speed, s1.v.norm());
+    }
+  }
+  std::printf("rolling foot: finite differences v %.2e m/s, w %.2e rad/s; flat foot up to %.3f m/s, %.2f rad/s; "
+              "swing up to %.2f m/s\n", worst_v, worst_w, flat_speed, flat_rate, swing_speed);
+  EXPECT_LT(worst_v, 1e-4);
+  EXPECT_LT(worst_w, 1e-4);
+  EXPECT_GT(flat_rate, 0.05);   // the foot rolls and wobbles: never still to a gyro
+  EXPECT_LT(flat_speed, 0.08);  // but its sensor moves only as a rolling foot does
+  EXPECT_GT(swing_speed, 2.0);
 }
 
 TEST(SimKinematics, StrapdownWithIdealZuptReproducesTruth) {

@@ -43,7 +43,9 @@ StrideMetrics stride_metrics(const std::vector<StridePoint>& pts) {
     r.heading_error_deg = kNaN;
     if (r.truth_stride_m >= kMinScoredStrideM) {
       ratios.push_back(r.stride_m / r.truth_stride_m);
-      double e = std::remainder(std::atan2(ty, tx) - std::atan2(gy, gx), 2.0 * std::numbers::pi) * 180.0 / std::numbers::pi;
+      // Compass sense (docs/conventions.md): positive when the track's step points clockwise
+      // of the truth's. atan2 of ENU vectors is counter-clockwise, hence truth - track.
+      double e = std::remainder(std::atan2(gy, gx) - std::atan2(ty, tx), 2.0 * std::numbers::pi) * 180.0 / std::numbers::pi;
       if (e <= -180.0) e += 360.0;
       r.heading_error_deg = e;
       sum += e;

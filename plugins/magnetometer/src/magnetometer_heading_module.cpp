@@ -189,17 +189,26 @@ std::vector<Eigen::Vector3d> MagnetometerHeadingModule::calibration_readings(
 Eigen::Vector3d MagnetometerHeadingModule::levelled_field(const ModuleInput& in) const {
   if (in.stance_readings.empty()) return corrected_levelled(in.mag_body_uT, in.tilt);
   // Each reading levelled with its own attitude, turned into the footfall's heading frame by
-  // the PDR's yaw change since, then averaged.
+  // the PDR's yaw change since, then averaged. With R = Rz(yaw) Ry(pitch) Rx(roll), levelling
+  // is Rz(-yaw) R, so the turn into the footfall's frame makes it Rz(-yaw_ff) R_i: one
+  // quaternion rotation per reading (this runs at every stance sample).
   const double yaw_ff = euler_of(in.footfall_attitude).yaw;
+  const double n = static_cast<double>(in.stance_readings.size());
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (const auto& r : in.stance_readings) {
-    const Euler e = euler_of(r.attitude);
-    const Eigen::Vector3d c = corrected_levelled(r.mag_body_uT, Tilt{e.roll, e.pitch});
-    const double d = e.yaw - yaw_ff;  // counter-clockwise
-    const double cd = std::cos(d), sd = std::sin(d);
-    sum += Eigen::Vector3d(cd * c.x() - sd * c.y(), sd * c.x() + cd * c.y(), c.z());
+  if (calibration_ && calibration_levelled_) {
+    // An older calibration fitted to levelled vectors is applied after levelling.
+    for (const auto& r : in.stance_readings) {
+      const Euler e = euler_of(r.attitude);
+      const Eigen::Vector3d c = corrected_levelled(r.mag_body_uT, Tilt{e.roll, e.pitch});
+      const double d = e.yaw - yaw_ff;  // counter-clockwise
+      const double cd = std::cos(d), sd = std::sin(d);
+      sum += Eigen::Vector3d(cd * c.x() - sd * c.y(), sd * c.x() + cd * c.y(), c.z());
+    }
+    return sum / n;
   }
-  return sum / static_cast<double>(in.stance_readings.size());
+  for (const auto& r : in.stance_readings)
+    sum += r.attitude * (calibration_ ? calibration_->apply(r.mag_body_uT) : r.mag_body_uT);
+  return Eigen::AngleAxisd(-yaw_ff, Eigen::Vector3d::UnitZ()) * (sum / n);
 }
 
 ModuleOutput MagnetometerHeadingModule::on_footfall(const ModuleInput& in) {

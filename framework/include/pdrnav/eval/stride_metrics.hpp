@@ -26,7 +26,7 @@ struct StrideRow {
   double error_m = 0.0;           // horizontal position error at t
   double stride_m = 0.0;          // track's horizontal step
   double truth_stride_m = 0.0;
-  double heading_error_deg = 0.0; // track step direction - truth's, counter-clockwise, (-180, 180]; NaN if the truth step is too short to have one
+  double heading_error_deg = 0.0; // track step direction - truth's in compass degrees (clockwise-positive), (-180, 180]; NaN if the truth step is too short to have one
 };
 
 struct StrideMetrics {
