@@ -101,7 +101,7 @@ TEST_F(MagnetometerModule, TrailMeetsTheAccuracyTargetsOnSeveralSeeds) {
 // Issue 9: two tight circles (1.5 m radius, config/scenarios/yard.yaml) leave 30-45 deg
 // between footfall headings; with one reading per footfall the coverage gate rejected every
 // attempt (largest gap 45.1-45.3 deg on these seeds) and the walk ran unaided. The stance
-// readings at full rate close the gaps: the first circle calibrates.
+// readings at full rate close the gaps: the first attempt calibrates.
 TEST_F(MagnetometerModule, TightCirclesCalibrateFromTheStanceReadings) {
   for (int seed : {1, 2}) {
     const std::string sim = simulate("yard", seed);
