@@ -33,7 +33,7 @@ pdr:
     min_stance_s: 0.03           # still periods shorter than this make no footfall, s
     velocity_gate_chi2: 16.0     # a new stance needs v^T (P_vv + R)^-1 v <= this (0 = off); rejects mid-swing coasting
     stance_motion_window_s: 0.5  # a stance this long must show a still foot: over the last window ... (0 = off), s
-    stance_max_velocity_mps: 0.2 # ... the accelerometers' velocity change stays below this (a rolling foot's), else it is a slow motion, m/s
+    stance_max_velocity_mps: 0.2 # ... the velocity its updates took out stays below this (a rolling foot's), else it is a slow motion: the stance ends, those updates are taken back, m/s
 
   filter:                        # 16-state error-state EKF [position, velocity, attitude, accel bias, gyro bias, rolling height]
     gravity_mps2: 9.80665        # local gravity; 0 = the |f| measured during alignment

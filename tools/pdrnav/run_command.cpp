@@ -137,7 +137,7 @@ void add_run_command(CLI::App& app) {
     std::FILE* out = opt->output == "-" ? stderr : stdout;
     (opt->json ? print_json : print_summary)(out, req, s);
     // Nothing to navigate on is a failed run, not an empty success.
-    if (s.samples > 0 && s.pdr.samples_navigated == 0)
+    if (s.found_no_stance())
       throw std::runtime_error(opt->input + ": no stance found in " + std::to_string(s.samples) +
                                " samples: the sensor was never still, nothing tracked");
   });

@@ -58,12 +58,14 @@ bool InitialAlignment::push(const ImuSample& s, double dt) {
   }
   if (ring_.size() < static_cast<std::size_t>(window_)) return false;
 
-  std::vector<Eigen::Vector3d> g(window_), a(window_);
+  window_gyro_.resize(window_);
+  window_accel_.resize(window_);
   for (int k = 0; k < window_; ++k) {
-    g[k] = ring_[k].sample.gyro;
-    a[k] = ring_[k].sample.accel;
+    window_gyro_[k] = ring_[k].sample.gyro;
+    window_accel_[k] = ring_[k].sample.accel;
   }
-  const bool still = shoe_statistic(g.data(), a.data(), window_, 1, gravity_, detector_) < detector_.threshold;
+  const bool still =
+      shoe_statistic(window_gyro_.data(), window_accel_.data(), window_, 1, gravity_, detector_) < detector_.threshold;
   const auto& centre = ring_[window_ / 2];
   if (still) {
     if (run_n_ == 0) run_t0_ = centre.sample.t;

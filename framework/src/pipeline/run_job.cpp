@@ -80,7 +80,7 @@ std::vector<std::string> run_warnings(const RunRequest& req, const RunSummary& s
     w.push_back(buf);
   }
   if (s.pdr.saturated_samples) w.push_back(u(s.pdr.saturated_samples) + " samples with the gyro at its range limit");
-  if (s.samples > 0 && s.pdr.samples_navigated == 0) {
+  if (s.found_no_stance()) {
     std::snprintf(buf, sizeof buf,
                   "no stance found: the sensor was never still for %.2f s (the zero-velocity detector's test), so "
                   "nothing could be aligned or tracked",

@@ -63,6 +63,7 @@ class InitialAlignment {
   double gravity_;
   int window_ = 0;                       // detector window, samples (odd); 0 until the rate is known
   std::vector<AlignmentResult::Pending> ring_;  // the last window's samples, oldest first
+  std::vector<Eigen::Vector3d> window_gyro_, window_accel_;  // the ring's, contiguous for shoe_statistic
   std::vector<double> first_dts_;        // to learn the sample rate
   // The current still run (window centres found still).
   std::size_t run_n_ = 0;

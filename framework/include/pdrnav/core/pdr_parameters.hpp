@@ -38,10 +38,11 @@ struct DetectorParameters {
   double velocity_gate_chi2 = 16.0;
   // A stance needs a foot that is still, not slow: a foot raised or slid slowly is as quiet to
   // SHOE as one at rest, and the updates would erase its motion. Once a stance has lasted
-  // stance_motion_window_s, the velocity the accelerometers say the sensor gained over the
-  // last window (the free-inertial velocity change) must stay below stance_max_velocity_mps,
-  // the fastest a foot on the ground moves (its rolling); beyond it the stance ends and the
-  // motion the updates absorbed in that window is given back to the INS. 0 disables it.
+  // stance_motion_window_s, the velocity its updates took out over the last window (their
+  // velocity corrections summed: what the sensor would otherwise have gained) must stay
+  // below stance_max_velocity_mps, the fastest a foot on the ground moves (its rolling);
+  // beyond it the stance ends and those updates are taken back, giving the motion to the
+  // INS. 0 disables it.
   double stance_motion_window_s = 0.5;
   double stance_max_velocity_mps = 0.2;
 };

@@ -58,6 +58,8 @@ struct RunSummary {
   // a clipping gyro, an alignment in motion, no stance at all, ...): the text summary and
   // --json both carry them.
   std::vector<std::string> warnings;
+  // Samples came in but none was ever still: nothing aligned, nothing tracked.
+  bool found_no_stance() const { return samples > 0 && pdr.samples_navigated == 0; }
 };
 
 // The warnings of a finished run (RunSummary::warnings), from its figures.
