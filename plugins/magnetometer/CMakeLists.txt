@@ -18,9 +18,13 @@ add_library(pdrnav_magnetometer STATIC
   src/heading_filter.cpp
   src/calibration_store.cpp
   src/calibration_turn_detector.cpp
-  src/magnetometer_heading_module.cpp)
+  src/magnetometer_heading_module.cpp
+  # The one framework helper it needs (file content quoted in messages), compiled in: the
+  # plugin links no framework library.
+  ${PROJECT_SOURCE_DIR}/framework/src/common/printable.cpp)
 add_library(pdrnav::magnetometer ALIAS pdrnav_magnetometer)
-target_include_directories(pdrnav_magnetometer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(pdrnav_magnetometer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${PROJECT_SOURCE_DIR}/framework/include)
 target_link_libraries(pdrnav_magnetometer PUBLIC Eigen3::Eigen pdrnav::sdk PRIVATE Ceres::ceres yaml-cpp ZLIB::ZLIB)
 set_target_properties(pdrnav_magnetometer PROPERTIES
   POSITION_INDEPENDENT_CODE ON

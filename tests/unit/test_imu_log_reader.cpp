@@ -469,3 +469,84 @@ TEST(ImuLogReaderData, OpenShoeRateTimesAndGravityUp) {
 
 }  // namespace
 }  // namespace pdrnav
+
+namespace pdrnav {
+namespace {
+
+// Issue 10: block_size lets a fuzz harness force refills; a line split across any block
+// boundary must parse exactly as when it sits inside one block.
+TEST_F(ImuLogReaderTest, EveryBlockSizeReadsTheSameSamples) {
+  const std::string gz = kData + "/lord-3dm-gx5-25/SensorConnectData_31.csv.gz";
+  const SensorProfile lord = SensorProfile::load(kSensors + "lord-3dm-gx5-25.yaml");
+  const auto reference = read_all(gz, lord);
+  ASSERT_GT(reference.size(), 1000u);
+  // The same log uncompressed, so plain reads are split too (not only the inflated output).
+  std::string text;
+  {
+    gzFile in = gzopen(gz.c_str(), "rb");
+    ASSERT_NE(in, nullptr);
+    char chunk[65536];
+    for (int n; (n = gzread(in, chunk, sizeof chunk)) > 0;) text.append(chunk, std::size_t(n));
+    gzclose(in);
+  }
+  const std::string plain = write("lord31.csv", text);
+  for (const std::size_t block : {std::size_t(1), std::size_t(7), std::size_t(4096)}) {
+    SCOPED_TRACE("block_size " + std::to_string(block));
+    ImuLogReaderOptions options;
+    options.block_size = block;
+    expect_same(reference, read_all(gz, lord, options));
+    expect_same(reference, read_all(plain, lord, options));
+  }
+  // A BOM, CRLF and a last line without "\n", one byte at a time.
+  std::string crlf = "\xEF\xBB\xBF" + kCanonical;
+  for (std::size_t i = 0; (i = crlf.find('\n', i)) != std::string::npos; i += 2) crlf.insert(i, "\r");
+  crlf.pop_back();
+  ImuLogReaderOptions tiny;
+  tiny.block_size = 1;
+  expect_same(read_all(write("c.csv", kCanonical)), read_all(write("crlf.csv", crlf), SensorProfile::canonical(), tiny));
+  expect_same(read_all(write("c.csv", kCanonical)), read_all(write_gz("crlf.csv.gz", crlf), SensorProfile::canonical(), tiny));
+  // The line limit does not depend on the block size.
+  tiny.block_size = 7;
+  const std::string path = write("long.csv", "t,gx,gy,gz,ax,ay,az\n" + std::string(3u << 20, '1') + "\n");
+  EXPECT_CONTAINS(error_of(path, SensorProfile::canonical(), tiny), at(path, 2) + "line is longer than");
+  tiny.block_size = 0;  // taken as 1
+  EXPECT_EQ(read_all(write("c0.csv", kCanonical), SensorProfile::canonical(), tiny).size(), 3u);
+}
+
+TEST_F(ImuLogReaderTest, ConcatenatedGzipMembersAreOneLog) {
+  // `cat a.gz b.gz` is valid gzip (gzip -d reads both): the second member's rows must not be lost.
+  const std::string first = kCanonical.substr(0, kCanonical.find("0.005"));
+  const std::string second = kCanonical.substr(first.size());
+  auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string both = bytes(write_gz("a.gz", first)) + bytes(write_gz("b.gz", second));
+  const std::string path = write("both.csv.gz", both);
+  const auto expected = read_all(write("all.csv", kCanonical));
+  for (const std::size_t block : {std::size_t(1), std::size_t(3), std::size_t(1) << 20}) {
+    ImuLogReaderOptions options;
+    options.block_size = block;
+    expect_same(expected, read_all(path, SensorProfile::canonical(), options));
+  }
+}
+
+TEST_F(ImuLogReaderTest, DataAfterTheGzipStreamIsAnInputError) {
+  // zlib's gzread stops at the first non-gzip byte after a member and reports a clean end:
+  // a log with a corrupted tail (or two files glued together) would lose rows silently.
+  std::ifstream in(write_gz("ok.csv.gz", kCanonical), std::ios::binary);
+  const std::string gz((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const std::string& tail : {std::string("0.015,1,2,3,4,5,6\n"), std::string("\x1f"), std::string(1, '\0')}) {
+    const std::string path = write("tail.csv.gz", gz + tail);
+    for (const std::size_t block : {std::size_t(1), std::size_t(1) << 20}) {
+      ImuLogReaderOptions options;
+      options.block_size = block;
+      const std::string e = error_of(path, SensorProfile::canonical(), options);
+      EXPECT_EQ(e.rfind(path + ": ", 0), 0u) << e;
+      EXPECT_CONTAINS(e, "unexpected data after the gzip stream at byte " + std::to_string(gz.size()));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace pdrnav

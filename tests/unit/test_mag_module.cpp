@@ -325,3 +325,36 @@ TEST(MagModule, SavedCalibrationIsReplacedOnlyByABetterFitOrWhenShownWrong) {
   EXPECT_GT((now.value->calibration.hard_iron_uT - before_iron).norm(), 4.0);
   std::remove(file.c_str());
 }
+
+// Issue 10: an intact file (good checksum) with values no magnetometer can have used to be
+// "loaded", and then every heading was NaN. It is refused like a missing one, with a warning
+// naming the file and the reason, and the module calibrates afresh at the next circle.
+TEST(MagModule, ImplausibleCalibrationFileIsIgnoredAndTheModuleCalibratesAfresh) {
+  ModuleParams p;
+  auto cal = make(p);
+  Walker w;
+  for (int k = 0; k < 18; ++k) cal.on_footfall(w.step(22.5 * kDeg));
+  ASSERT_TRUE(cal.calibrated());
+  const std::string file = ::testing::TempDir() + "/pdrnav_mag_implausible_" + std::to_string(::getpid()) + ".yaml";
+  for (int variant = 0; variant < 3; ++variant) {
+    MagnetometerCalibration c = *cal.calibration();
+    std::string reason;
+    if (variant == 0) c.hard_iron_uT = {1e30, 0.0}, reason = "hard_iron_uT";
+    if (variant == 1) c.soft_iron_correction.setZero(), reason = "soft_iron_correction";
+    if (variant == 2) c.field_radius_uT = 0.0, reason = "field_radius_uT";
+    save_calibration(file, {c, {}});
+    p.calibration_file = file;
+    std::vector<std::string> log;
+    auto m = make(p, &log);
+    EXPECT_FALSE(m.calibrated()) << reason;
+    ASSERT_FALSE(log.empty());
+    EXPECT_NE(log.front().find(file + ": implausible calibration: " + reason), std::string::npos) << log.front();
+    Walker again;
+    for (int k = 0; k < 18; ++k) m.on_footfall(again.step(22.5 * kDeg));
+    ASSERT_TRUE(m.calibrated()) << reason;
+    const auto out = m.on_footfall(again.step(0.0));
+    ASSERT_TRUE(out.has_heading) << reason;
+    EXPECT_LT(std::abs(wrap_pi(out.heading_rad - again.true_heading)), 1.0 * kDeg) << reason;
+  }
+  std::remove(file.c_str());
+}

@@ -94,7 +94,7 @@ std::shared_ptr<PluginLibrary> PluginLibrary::open(const std::string& path) {
   info.abi_major = d->abi_major;
   info.abi_minor = d->abi_minor;
   // Bounded, so a list missing its NULL cannot run away.
-  for (std::size_t i = 0; d->contexts && d->contexts[i] && i < 64; ++i) info.contexts.emplace_back(d->contexts[i]);
+  for (std::size_t i = 0; d->contexts && i < 64 && d->contexts[i]; ++i) info.contexts.emplace_back(d->contexts[i]);
 
   return std::shared_ptr<PluginLibrary>(new PluginLibrary(handle.release(), d, std::move(info)));
 }

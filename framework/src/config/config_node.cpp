@@ -1,13 +1,24 @@
 #include "pdrnav/config/config_node.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <charconv>
+#include <cstdint>
+#include <limits>
+#include <string_view>
+#include <system_error>
+#include <type_traits>
+#include <cerrno>
 #include <cmath>
-#include <fstream>
+#include <cstring>
 #include <sstream>
 
 #include "pdrnav/common/error.hpp"
+#include "pdrnav/common/printable.hpp"
 
 namespace pdrnav {
 
@@ -64,11 +75,39 @@ ConfigNode ConfigNode::parse(const std::string& text, const std::string& origin)
 }
 
 ConfigNode ConfigNode::load_file(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ConfigError(file + ": cannot open configuration file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse(buffer.str(), file);
+  // O_NONBLOCK so a FIFO does not block the open; fstat on the open descriptor, so what is
+  // checked is what is read.
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) throw ConfigError(file + ": cannot open configuration file: " + std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw ConfigError(file + ": cannot open configuration file: " + std::strerror(errno));
+  if (!S_ISREG(st.st_mode))
+    throw ConfigError(file + ": cannot open configuration file: " +
+                      (S_ISDIR(st.st_mode) ? "is a directory" : "not a regular file"));
+  auto too_big = [&] {
+    throw ConfigError(file + ": configuration file is larger than " + std::to_string(kMaxFileBytes >> 20) +
+                      " MiB; refused before parsing");
+  };
+  if (static_cast<std::uintmax_t>(st.st_size) > kMaxFileBytes) too_big();
+  std::string text(static_cast<std::size_t>(st.st_size), '\0');
+  std::size_t got = 0;
+  for (;;) {
+    if (got == text.size()) {
+      if (text.size() > kMaxFileBytes) too_big();
+      text.resize(std::min(text.size() + 4096, kMaxFileBytes + 1));  // the file grew
+    }
+    const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw ConfigError(file + ": cannot read configuration file: " + std::strerror(errno));
+    if (n == 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  text.resize(got);
+  return parse(text, file);
 }
 
 const std::string& ConfigNode::file() const { return doc_->file; }
@@ -115,7 +154,8 @@ std::size_t ConfigNode::line_of(const std::string& key) const {
 }
 
 void ConfigNode::fail(const std::string& key, const std::string& what) const {
-  throw ConfigError(doc_->file + ":" + std::to_string(line_of(key)) + ": " + key_path(key) + ": " + what);
+  // The key path comes from the file (an unknown key is quoted as written).
+  throw ConfigError(doc_->file + ":" + std::to_string(line_of(key)) + ": " + printable(key_path(key), 200) + ": " + what);
 }
 
 YAML::Node ConfigNode::lookup(const std::string& key) const {
@@ -160,9 +200,9 @@ double ConfigNode::as_number() const {
     v = std::stod(s, &used);
     if (used != s.size()) throw std::invalid_argument(s);
   } catch (const std::exception&) {
-    fail("", "expected a number, got '" + s + "'");
+    fail("", "expected a number, got '" + printable(s) + "'");
   }
-  if (!std::isfinite(v)) fail("", "expected a finite number, got '" + s + "'");
+  if (!std::isfinite(v)) fail("", "expected a finite number, got '" + printable(s) + "'");
   return v;
 }
 
@@ -184,15 +224,55 @@ double ConfigNode::required_number(const std::string& key, double min, double ma
   return number(key, 0.0, min, max);
 }
 
-long ConfigNode::integer(const std::string& key, long default_value, long min, long max) const {
+template <typename T>
+T ConfigNode::whole(const std::string& key, T default_value, T min, T max) const {
   YAML::Node v = lookup(key);
   if (!v) return default_value;
-  const double x = ConfigNode(doc_, v, key_path(key)).as_number();
-  if (x != std::floor(x)) fail(key, "expected a whole number, got " + format_number(x));
-  if (x < static_cast<double>(min) || x > static_cast<double>(max))
-    fail(key, "value " + format_number(x) + " out of range: must be " +
-                  range_text(static_cast<double>(min), static_cast<double>(max)));
-  return static_cast<long>(x);
+  const ConfigNode value(doc_, v, key_path(key));
+  if (!v.IsScalar()) value.fail("", "expected a whole number");
+  std::string_view s = v.Scalar();
+  auto range = [&](const std::string& shown) {
+    const bool low = min == std::numeric_limits<T>::min(), high = max == std::numeric_limits<T>::max();
+    fail(key, "value " + shown + " out of range: must be " +
+                  (low && high ? "a " + std::to_string(sizeof(T) * 8) + "-bit " +
+                                     (std::is_signed_v<T> ? "integer" : "unsigned integer")
+                   : low       ? "<= " + std::to_string(max)
+                   : high      ? ">= " + std::to_string(min)
+                               : "in [" + std::to_string(min) + ", " + std::to_string(max) + "]"));
+  };
+  // Digits are parsed as an integer, never through a double (2^63 - 1 would round to 2^63).
+  std::string_view digits = s;
+  const bool negative = !digits.empty() && digits.front() == '-';
+  if (!digits.empty() && (digits.front() == '+' || negative)) digits.remove_prefix(1);
+  if (!digits.empty() && std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    T x{};
+    if (negative && std::is_unsigned_v<T>) {
+      if (digits.find_first_not_of('0') != std::string_view::npos) range(printable(s));
+    } else if (std::from_chars(negative ? s.data() : digits.data(), s.data() + s.size(), x).ec != std::errc()) {
+      range(printable(s));  // all digits, so the only failure is out of range
+    }
+    if (x < min || x > max) range(std::to_string(x));
+    return x;
+  }
+  // "5.0", "1e3": whole and small enough to be exact in a double.
+  const double d = value.as_number();
+  if (d != std::floor(d)) fail(key, "expected a whole number, got " + format_number(d));
+  constexpr double kExact = 9007199254740992.0;  // 2^53
+  if (std::abs(d) > kExact) fail(key, "whole number " + printable(s) + " is too large to be exact: write it in digits");
+  if (d < static_cast<double>(std::numeric_limits<T>::min()) || d > static_cast<double>(std::numeric_limits<T>::max()))
+    range(format_number(d));
+  const T x = static_cast<T>(d);
+  if (x < min || x > max) range(std::to_string(x));
+  return x;
+}
+
+long ConfigNode::integer(const std::string& key, long default_value, long min, long max) const {
+  return whole<long>(key, default_value, min, max);
+}
+
+std::uint64_t ConfigNode::unsigned_integer(const std::string& key, std::uint64_t default_value, std::uint64_t min,
+                                           std::uint64_t max) const {
+  return whole<std::uint64_t>(key, default_value, min, max);
 }
 
 bool ConfigNode::boolean(const std::string& key, bool default_value) const {
@@ -202,7 +282,7 @@ bool ConfigNode::boolean(const std::string& key, bool default_value) const {
   const std::string& s = v.Scalar();
   if (s == "true" || s == "yes" || s == "on") return true;
   if (s == "false" || s == "no" || s == "off") return false;
-  fail(key, "expected true or false, got '" + s + "'");
+  fail(key, "expected true or false, got '" + printable(s) + "'");
 }
 
 std::string ConfigNode::text(const std::string& key, const std::string& default_value) const {
@@ -223,7 +303,7 @@ std::string ConfigNode::choice(const std::string& key, const std::string& defaul
   if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
     std::string list;
     for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-    fail(key, "'" + v + "' is not one of: " + list);
+    fail(key, "'" + printable(v) + "' is not one of: " + list);
   }
   return v;
 }

@@ -2,9 +2,12 @@
 
 #include <charconv>
 #include <cmath>
+#include <ios>
+#include <string>
 #include <system_error>
 
 #include "pdrnav/common/error.hpp"
+#include "pdrnav/common/printable.hpp"
 
 namespace pdrnav::eval::detail {
 
@@ -78,9 +81,24 @@ void split(std::string_view line, std::vector<std::string>& out) {
   out.resize(n);
 }
 
-// getline plus Windows line endings.
-bool read_line(std::ifstream& in, std::string& line) {
-  if (!std::getline(in, line)) return false;
+// getline plus Windows line endings, with a length limit; false at the end of the file.
+bool read_line(std::ifstream& in, std::string& line, const std::string& path, std::size_t line_no) {
+  line.clear();
+  std::streambuf* sb = in.rdbuf();
+  bool any = false;
+  for (;;) {
+    const int c = sb->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(std::ios::eofbit);
+      if (!any) return false;
+      break;
+    }
+    any = true;
+    if (c == '\n') break;
+    if (line.size() == CsvTable::kMaxLineBytes)
+      throw InputError(path, line_no, "line longer than " + std::to_string(CsvTable::kMaxLineBytes) + " bytes");
+    line.push_back(static_cast<char>(c));
+  }
   if (!line.empty() && line.back() == '\r') line.pop_back();
   return true;
 }
@@ -90,7 +108,7 @@ bool read_line(std::ifstream& in, std::string& line) {
 CsvTable::CsvTable(const std::string& path) : path_(path), in_(path) {
   if (!in_) throw InputError(path_, 0, "cannot open file");
   std::string line;
-  if (!read_line(in_, line)) throw InputError(path_, 0, "empty file, expected a header line");
+  if (!read_line(in_, line, path_, 1)) throw InputError(path_, 0, "empty file, expected a header line");
   line_ = 1;
   if (line.starts_with("\xEF\xBB\xBF")) line.erase(0, 3);  // spreadsheet exports add a BOM
   if (trim(line).empty()) fail("empty header line");
@@ -98,7 +116,7 @@ CsvTable::CsvTable(const std::string& path) : path_(path), in_(path) {
   for (std::size_t i = 0; i < header_.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
       if (!header_[i].empty() && header_[i] == header_[j]) {
-        fail("duplicate column '" + header_[i] + "'");
+        fail("duplicate column '" + printable(header_[i]) + "'");
       }
     }
   }
@@ -113,7 +131,7 @@ std::size_t CsvTable::column(std::string_view name) const {
 
 bool CsvTable::next_row() {
   std::string& line = line_buffer_;
-  while (read_line(in_, line)) {
+  while (read_line(in_, line, path_, line_ + 1)) {
     ++line_;
     if (trim(line).empty()) continue;
     split(line, cells_);
@@ -130,17 +148,17 @@ bool CsvTable::next_row() {
 double CsvTable::number(std::size_t col) const {
   const std::string& cell = cells_.at(col);
   // Built only on failure: this runs for every cell of every row.
-  const auto where = [&] { return "column '" + header_[col] + "': "; };
+  const auto where = [&] { return "column '" + printable(header_[col]) + "': "; };
   if (cell.empty()) fail(where() + "empty cell");
   std::string_view text = cell;
   if (text.front() == '+') text.remove_prefix(1);  // from_chars rejects an explicit plus
   double v = 0.0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec == std::errc::result_out_of_range) fail(where() + "'" + cell + "' is out of range");
+  if (ec == std::errc::result_out_of_range) fail(where() + "'" + printable(cell) + "' is out of range");
   if (ec != std::errc{} || end != text.data() + text.size()) {
-    fail(where() + "'" + cell + "' is not a number");
+    fail(where() + "'" + printable(cell) + "' is not a number");
   }
-  if (!std::isfinite(v)) fail(where() + "'" + cell + "' is not a finite number");
+  if (!std::isfinite(v)) fail(where() + "'" + printable(cell) + "' is not a finite number");
   return v;
 }
 
@@ -148,9 +166,17 @@ long long CsvTable::integer(std::size_t col) const {
   const double v = number(col);
   // 2^53: beyond it doubles skip integers, so "integral" would be meaningless.
   if (v != std::floor(v) || std::fabs(v) > 9007199254740992.0) {
-    fail("column '" + header_[col] + "': '" + cells_.at(col) + "' is not an integer");
+    fail("column '" + printable(header_[col]) + "': '" + printable(cells_.at(col)) + "' is not an integer");
   }
   return static_cast<long long>(v);
+}
+
+double CsvTable::coordinate(std::size_t col) const {
+  const double v = number(col);
+  if (std::fabs(v) > kMaxCoordinate_m)
+    fail("column '" + printable(header_[col]) + "': '" + printable(cells_.at(col)) +
+         "' is not a plausible coordinate (|value| <= 1e7 m)");
+  return v;
 }
 
 void CsvTable::fail(const std::string& what) const { throw InputError(path_, line_, what); }

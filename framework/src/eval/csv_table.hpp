@@ -28,6 +28,14 @@ class CsvTable {
   double number(std::size_t col) const;
   // The cell as an integer; also accepts an integral value written as a float ("4.27e+02").
   long long integer(std::size_t col) const;
+  // A local metric coordinate (m): a number within kMaxCoordinate_m of the origin. Beyond it
+  // a distance overflows or means nothing (the Earth is 1.3e7 m across).
+  static constexpr double kMaxCoordinate_m = 1e7;
+  double coordinate(std::size_t col) const;
+
+  // A line longer than this is an error: these are small text tables, and an unbounded
+  // getline on a corrupt file holds the whole file in memory.
+  static constexpr std::size_t kMaxLineBytes = std::size_t(64) << 10;
 
   // The cell as text (already trimmed).
   const std::string& text(std::size_t col) const { return cells_.at(col); }

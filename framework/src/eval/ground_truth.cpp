@@ -18,8 +18,8 @@ std::vector<GcpPoint> read_gcp_csv(const std::string& path) {
   while (csv.next_row()) {
     GcpPoint p;
     p.stride = csv.integer(cs);
-    p.x = csv.number(cx);
-    p.y = csv.number(cy);
+    p.x = csv.coordinate(cx);
+    p.y = csv.coordinate(cy);
     if (!gcp.empty() && p.stride <= gcp.back().stride) {
       csv.fail("column 'stride_number': stride number does not increase");
     }

@@ -5,6 +5,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <charconv>
@@ -17,13 +18,14 @@
 #include <vector>
 
 #include "pdrnav/common/error.hpp"
+#include "pdrnav/common/printable.hpp"
 
 namespace pdrnav {
 
 namespace {
 
-// One block per read; a line must fit in it, which also bounds memory.
-constexpr std::size_t kBlockSize = std::size_t(1) << 20;
+// A line must fit in this, which also bounds memory whatever the file holds.
+constexpr std::size_t kMaxLine = std::size_t(1) << 20;
 
 // Value slots of one row: time, gyro xyz, accel xyz, mag xyz.
 constexpr int kSlots = 10;
@@ -75,11 +77,11 @@ inline const char* parse_simple(const char* p, const char* e, double& out) {
 }
 
 std::string quoted(std::string_view text) {
-  constexpr std::size_t kMax = 40;
+  // Appended, not "'" + ...: GCC 12 warns falsely (-Wrestrict) on literal + temporary.
   std::string out = "'";
-  out.append(text.substr(0, kMax));
-  if (text.size() > kMax) out += "...";
-  return out + "'";
+  out += printable(text);
+  out += '\'';
+  return out;
 }
 
 bool blank(const char* s, const char* e) {
@@ -110,13 +112,22 @@ struct ImuLogReader::Impl {
   ImuLogReaderOptions options;
   ImuLogReaderStats stats;
 
-  int fd = -1;                    // plain file
-  gzFile gz = nullptr;            // gzip file
+  int fd = -1;
+  std::size_t block = 1;          // bytes per read(2)
   std::uint64_t total = 0;
   std::uint64_t raw_offset = 0;   // file offset after the last read
   std::vector<char> buf;
   std::size_t pos = 0, end = 0;   // unparsed bytes are buf[pos, end)
   bool eof = false;
+
+  // gzip: inflated by hand (not gzread) so that what follows a member is seen: another
+  // member is read on, anything else is an error rather than silently ignored.
+  bool gz = false;
+  z_stream zs{};
+  bool zs_init = false;
+  bool member_done = false;       // between two members
+  bool raw_eof = false;           // read(2) returned 0
+  std::vector<unsigned char> zin; // compressed bytes; zs.next_in points into it
 
   std::size_t line_no = 0;        // lines consumed
   std::size_t row_line = 0;       // line of the last row returned
@@ -134,7 +145,7 @@ struct ImuLogReader::Impl {
   std::string error;                       // what the last failed row got wrong
 
   ~Impl() {
-    if (gz) gzclose(gz);
+    if (zs_init) inflateEnd(&zs);
     if (fd >= 0) ::close(fd);
   }
 
@@ -147,21 +158,82 @@ struct ImuLogReader::Impl {
     if (fd < 0) fail(0, std::string("cannot open: ") + std::strerror(errno));
     struct stat st {};
     if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) total = static_cast<std::uint64_t>(st.st_size);
-    buf.resize(kBlockSize);
-    refill();
+    block = std::clamp<std::size_t>(options.block_size, 1, kMaxLine);
+    // Enough bytes for the gzip magic and a BOM, however small the block.
+    unsigned char head[3];
+    std::size_t got = 0;
+    while (got < sizeof head) {
+      const std::size_t n = read_raw(head + got, std::min(sizeof head - got, block));
+      if (n == 0) break;
+      got += n;
+    }
     // gzip is recognised by its magic bytes, whatever the file is called.
-    if (end >= 2 && static_cast<unsigned char>(buf[0]) == 0x1f && static_cast<unsigned char>(buf[1]) == 0x8b) {
-      if (::lseek(fd, 0, SEEK_SET) != 0) fail(0, std::string("cannot rewind gzip input: ") + std::strerror(errno));
-      gz = gzdopen(fd, "rb");
-      if (!gz) fail(0, "cannot open gzip stream: out of memory");
-      fd = -1;  // zlib owns it now
-      gzbuffer(gz, kBlockSize);
-      pos = end = 0;
-      eof = false;
-      raw_offset = 0;
-      refill();
+    if (got >= 2 && head[0] == 0x1f && head[1] == 0x8b) {
+      gz = true;
+      if (inflateInit2(&zs, 15 + 16) != Z_OK) fail(0, "cannot open gzip stream: out of memory");
+      zs_init = true;
+      zin.assign(head, head + got);
+      zs.next_in = zin.data();
+      zs.avail_in = static_cast<uInt>(got);
+      while (end < 3 && !eof) refill();  // enough inflated bytes to see a BOM
+    } else {
+      buf.assign(head, head + got);
+      end = got;
+      eof = got == 0;
     }
     if (end - pos >= 3 && std::memcmp(buf.data(), "\xEF\xBB\xBF", 3) == 0) pos = 3;  // UTF-8 BOM
+  }
+
+  // One read(2) of at most n bytes; 0 at the end of the file.
+  std::size_t read_raw(void* to, std::size_t n) {
+    ssize_t got;
+    do got = ::read(fd, to, n);
+    while (got < 0 && errno == EINTR);
+    if (got < 0) fail(line_no + 1, std::string("read error: ") + std::strerror(errno));
+    if (got == 0) raw_eof = true;
+    raw_offset += static_cast<std::uint64_t>(got);
+    return static_cast<std::size_t>(got);
+  }
+
+  // Appends one block of compressed bytes after those not yet inflated.
+  void read_compressed() {
+    const std::size_t keep = zs.avail_in;
+    if (keep > 0 && zs.next_in != zin.data()) std::memmove(zin.data(), zs.next_in, keep);
+    if (zin.size() < keep + block) zin.resize(keep + block);
+    const std::size_t n = read_raw(zin.data() + keep, block);
+    zs.next_in = zin.data();
+    zs.avail_in = static_cast<uInt>(keep + n);
+  }
+
+  [[noreturn]] void gzip_fail(const std::string& what) const {
+    fail(line_no + 1, "gzip data is truncated or corrupt: " + what);
+  }
+
+  // Inflates up to `room` bytes into buf[end...]; 0 only at the end of the last member.
+  std::size_t inflate_some(std::size_t room) {
+    zs.next_out = reinterpret_cast<Bytef*>(buf.data() + end);
+    zs.avail_out = static_cast<uInt>(room);
+    while (zs.avail_out == room) {
+      if (member_done) {
+        // Another member (concatenated gzip is valid gzip) or the end; anything else is not ours.
+        while (zs.avail_in < 2 && !raw_eof) read_compressed();
+        if (zs.avail_in == 0) return 0;
+        if (zs.avail_in < 2 || zs.next_in[0] != 0x1f || zs.next_in[1] != 0x8b)
+          fail(0, "unexpected data after the gzip stream at byte " +
+                      std::to_string(raw_offset - zs.avail_in) + " (not another gzip member)");
+        if (inflateReset(&zs) != Z_OK) gzip_fail("cannot reset the inflater");
+        member_done = false;
+      }
+      if (zs.avail_in == 0) {
+        if (raw_eof) gzip_fail("unexpected end of file");
+        read_compressed();
+        continue;
+      }
+      const int r = inflate(&zs, Z_NO_FLUSH);
+      if (r == Z_STREAM_END) member_done = true;
+      else if (r != Z_OK && r != Z_BUF_ERROR) gzip_fail(zs.msg ? zs.msg : "inflate error " + std::to_string(r));
+    }
+    return room - zs.avail_out;
   }
 
   // Moves the unparsed tail to the front and appends one block.
@@ -171,25 +243,10 @@ struct ImuLogReader::Impl {
       end -= pos;
       pos = 0;
     }
-    if (end == buf.size()) fail(line_no + 1, "line is longer than " + std::to_string(kBlockSize) + " bytes");
-    const std::size_t room = buf.size() - end;
-    std::size_t n = 0;
-    if (gz) {
-      const int got = gzread(gz, buf.data() + end, static_cast<unsigned>(room));
-      int err = Z_OK;
-      const char* msg = gzerror(gz, &err);
-      if (got < 0 || err != Z_OK)
-        fail(line_no + 1, std::string("gzip data is truncated or corrupt: ") + (err == Z_ERRNO ? std::strerror(errno) : msg));
-      n = static_cast<std::size_t>(got);
-      raw_offset = static_cast<std::uint64_t>(gzoffset(gz));
-    } else {
-      ssize_t got;
-      do got = ::read(fd, buf.data() + end, room);
-      while (got < 0 && errno == EINTR);
-      if (got < 0) fail(line_no + 1, std::string("read error: ") + std::strerror(errno));
-      n = static_cast<std::size_t>(got);
-      raw_offset += n;
-    }
+    if (end >= kMaxLine) fail(line_no + 1, "line is longer than " + std::to_string(kMaxLine) + " bytes");
+    const std::size_t room = std::min(block, kMaxLine - end);
+    if (buf.size() < end + room) buf.resize(end + room);
+    const std::size_t n = gz ? inflate_some(room) : read_raw(buf.data() + end, room);
     if (n == 0) eof = true;
     end += n;
   }
@@ -224,7 +281,7 @@ struct ImuLogReader::Impl {
     delim = profile.delimiter;
     use_time = profile.time.has_value();
     if (!use_time && !(profile.rate_hz > 0.0))
-      throw ConfigError("sensor profile '" + profile.name + "': rate_hz must be positive without a time column");
+      throw ConfigError("sensor profile '" + printable(profile.name) + "': rate_hz must be positive without a time column");
     time_to_s = profile.time_to_s;
     rate_hz = profile.rate_hz;
 
@@ -267,7 +324,7 @@ struct ImuLogReader::Impl {
       const SensorProfile::Column* c = cols[k];
       if (!c) continue;
       if (c->index < 0 && c->name.empty())
-        throw ConfigError("sensor profile '" + profile.name + "': no column is set for " + kSlotNames[k]);
+        throw ConfigError("sensor profile '" + printable(profile.name) + "': no column is set for " + kSlotNames[k]);
       if (c->index >= 0) {
         if (profile.has_header && std::size_t(c->index) >= header_fields)
           fail(header_line, std::string(kSlotNames[k]) + " column index " + std::to_string(c->index) +
@@ -275,12 +332,12 @@ struct ImuLogReader::Impl {
         field[k] = c->index;
       } else {
         if (!profile.has_header)
-          throw ConfigError("sensor profile '" + profile.name + "': column '" + c->name +
+          throw ConfigError("sensor profile '" + printable(profile.name) + "': column '" + c->name +
                             "' is chosen by name but the profile has no header");
         field[k] = find_named(header, c->name);
       }
       if (k >= kMag && field[k] >= 0) ++mag_found;
-      if (field[k] < 0) (k >= kMag ? missing_mag : missing).push_back("'" + c->name + "'");
+      if (field[k] < 0) (k >= kMag ? missing_mag : missing).push_back("'" + printable(c->name) + "'");
     }
     use_mag = profile.mag.has_value() && !(profile.mag_optional && mag_found == 0);
     if (use_mag) missing.insert(missing.end(), missing_mag.begin(), missing_mag.end());
@@ -291,7 +348,7 @@ struct ImuLogReader::Impl {
       for (const auto& h : header) numeric = numeric && looks_numeric(h);
       fail(header_line, "header lacks required column" + std::string(missing.size() > 1 ? "s " : " ") + list +
                             (numeric ? " (the first line looks like data: is the file headerless?)"
-                                     : " (profile '" + profile.name + "')"));
+                                     : " (profile '" + printable(profile.name) + "')"));
     }
 
     need = 0;
@@ -304,11 +361,11 @@ struct ImuLogReader::Impl {
       if (field[k] < 0) continue;
       auto& slot = slot_of_field[std::size_t(field[k])];
       if (slot >= 0)
-        throw ConfigError("sensor profile '" + profile.name + "': " + kSlotNames[slot] + " and " + kSlotNames[k] +
+        throw ConfigError("sensor profile '" + printable(profile.name) + "': " + kSlotNames[slot] + " and " + kSlotNames[k] +
                           " read the same column " + std::to_string(field[k]));
       slot = static_cast<signed char>(k);
       labels[std::size_t(k)] = profile.has_header
-                                   ? "column '" + std::string(header[std::size_t(field[k])]) + "'"
+                                   ? "column " + quoted(header[std::size_t(field[k])])
                                    : "column " + std::to_string(field[k]) + " (" + kSlotNames[k] + ")";
     }
 
@@ -328,7 +385,7 @@ struct ImuLogReader::Impl {
                                            h[h.size() - name.size() - 1] == ':';
         if (!match) continue;
         if (found >= 0)
-          fail(header_line, "column name '" + name + "' is ambiguous: header fields " + std::to_string(found) +
+          fail(header_line, "column name '" + printable(name) + "' is ambiguous: header fields " + std::to_string(found) +
                                 " and " + std::to_string(i) + " (0-based) both match");
         found = int(i);
       }
@@ -448,8 +505,8 @@ std::size_t ImuLogReader::line() const { return impl_->row_line; }
 bool ImuLogReader::has_mag() const { return impl_->use_mag; }
 
 std::uint64_t ImuLogReader::bytes_consumed() const {
-  // Plain files are exact to the parsed byte; gzip only knows how much it has decompressed from.
-  return impl_->gz ? impl_->raw_offset : impl_->raw_offset - (impl_->end - impl_->pos);
+  // Plain files are exact to the parsed byte; gzip knows how much it has inflated from.
+  return impl_->gz ? impl_->raw_offset - impl_->zs.avail_in : impl_->raw_offset - (impl_->end - impl_->pos);
 }
 
 std::uint64_t ImuLogReader::bytes_total() const { return impl_->total; }

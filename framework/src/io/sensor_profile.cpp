@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pdrnav/common/error.hpp"
+#include "pdrnav/common/printable.hpp"
 #include "pdrnav/config/config_node.hpp"
 
 namespace pdrnav {
@@ -32,7 +33,7 @@ SensorProfile::Column parse_column(const ConfigNode& node, bool has_header) {
     c.index = std::stoi(s);
   } else {
     if (s.empty()) node.fail("", "empty column name");
-    if (!has_header) node.fail("", "column '" + s + "' is chosen by name, which needs header: true; use a 0-based index");
+    if (!has_header) node.fail("", "column '" + printable(s) + "' is chosen by name, which needs header: true; use a 0-based index");
     c.name = s;
   }
   return c;
@@ -60,7 +61,7 @@ Eigen::RowVector3d parse_axis(const ConfigNode& node) {
   if (s == "x") row[0] = sign;
   else if (s == "y") row[1] = sign;
   else if (s == "z") row[2] = sign;
-  else node.fail("", "'" + text + "' is not one of: x, y, z, -x, -y, -z");
+  else node.fail("", "'" + printable(text) + "' is not one of: x, y, z, -x, -y, -z");
   return row;
 }
 
@@ -148,7 +149,7 @@ char parse_delimiter(const ConfigNode& root) {
   const std::string d = root.text("delimiter", ",");
   if (d == "tab" || d == "\t") return '\t';
   if (d == "," || d == ";" || d == "|") return d[0];
-  root.fail("delimiter", "'" + d + "' is not one of: ',', ';', '|', tab");
+  root.fail("delimiter", "'" + printable(d) + "' is not one of: ',', ';', '|', tab");
 }
 
 }  // namespace

@@ -137,7 +137,7 @@ void parse_magnetometer(const ConfigNode& n, MagnetometerParameters& m) {
   m.misalignment_sigma_rad = n.number("misalignment_deg", m.misalignment_sigma_rad / kDeg, 0.0, 10.0) * kDeg;
   m.range_uT = n.number("range_uT", m.range_uT, 0.0);
   m.lsb_uT = n.number("lsb_uT", m.lsb_uT, 0.0);
-  if (n.has("sensor_seed")) m.sensor_seed = static_cast<std::uint64_t>(n.integer("sensor_seed", 0, 0));
+  if (n.has("sensor_seed")) m.sensor_seed = n.unsigned_integer("sensor_seed", 0);
   n.reject_unknown_keys();
 }
 
@@ -166,7 +166,7 @@ AnomalySpec parse_anomaly(const ConfigNode& n) {
     } else {
       a.context = n.required_text("context");
     }
-    a.seed = static_cast<std::uint64_t>(n.integer("seed", 1, 0));
+    a.seed = n.unsigned_integer("seed", 1);
     if (a.type == AnomalySpec::Type::dipole_field) {
       a.margin_m = n.number("margin_m", a.margin_m, 0.0, 100.0);
       a.density_per_m2 = n.number("density_per_m2", a.density_per_m2, 0.0, 10.0);
@@ -193,7 +193,7 @@ AnomalySpec parse_anomaly(const ConfigNode& n) {
 void expand_trail(const ConfigNode& n, Segment base, std::vector<Segment>& out) {
   const double length = n.required_number("length_m", 1.0, 1e6);
   const double climb = n.number("climb_m", 0.0, -10000.0, 10000.0);
-  RandomSource rng(static_cast<std::uint64_t>(n.integer("seed", 1, 0)));
+  RandomSource rng(n.unsigned_integer("seed", 1));
   const double r_min = n.number("min_radius_m", 15.0, 2.0);
   const double r_max = n.number("max_radius_m", 120.0, r_min);
   const double p_min = n.number("min_piece_m", 10.0, 1.0);
@@ -306,7 +306,7 @@ Scenario from_root(const ConfigNode& root) {
   Scenario sc;
   sc.file = root.file();
   sc.name = root.text("name", "scenario");
-  sc.seed = static_cast<std::uint64_t>(root.integer("seed", 1, 0));
+  sc.seed = root.unsigned_integer("seed", 1);
   sc.rate_hz = root.number("rate_hz", 200.0, 60.0, 1000.0);
   if (auto site = root.find_child("site")) {
     sc.site.latitude_deg = site->number("latitude_deg", sc.site.latitude_deg, -90.0, 90.0);

@@ -5,18 +5,24 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
 
+#include <Eigen/LU>
+#include <Eigen/SVD>
 #include <yaml-cpp/yaml.h>
+
+#include "pdrnav/common/printable.hpp"
 
 namespace pdrnav::magnetometer {
 
@@ -113,6 +119,17 @@ Eigen::Matrix<double, R, C> read_matrix(const YAML::Node& parent, const char* ke
   return m;
 }
 
+// A whole number in [0, max of T] (and below 2^53, where a double is exact), checked before
+// the cast: converting 1e30 to an integer is undefined behaviour.
+template <typename T>
+T count(const YAML::Node& stats, const char* key) {
+  const std::string name = std::string("stats.") + key;
+  const double v = number(need(stats, key, "stats."), name);
+  const double max = std::min(9007199254740992.0, static_cast<double>(std::numeric_limits<T>::max()));
+  if (!(v >= 0.0 && v <= max) || v != std::floor(v)) throw Corrupt{name + ": not a count"};
+  return static_cast<T>(v);
+}
+
 StoredCalibration parse_payload(const YAML::Node& root) {
   StoredCalibration v;
   MagnetometerCalibration& c = v.calibration;
@@ -134,15 +151,9 @@ StoredCalibration parse_payload(const YAML::Node& root) {
   c.field_radius_uT = field(root, "field_radius_uT");
   const YAML::Node st = need(root, "stats", "");
   FitStatistics& s = c.stats;
-  const double points = field(st, "points", "stats.");
-  if (points < 0 || points != std::floor(points)) throw Corrupt{"stats.points: not a count"};
-  s.points = static_cast<std::size_t>(points);
+  s.points = count<std::size_t>(st, "points");
   // Written since the full-rate background calibration; older files: one point per footfall.
-  if (st["footfalls"]) {
-    const double f = field(st, "footfalls", "stats.");
-    if (f < 0 || f != std::floor(f)) throw Corrupt{"stats.footfalls: not a count"};
-    s.footfalls = static_cast<std::size_t>(f);
-  }
+  if (st["footfalls"]) s.footfalls = count<std::size_t>(st, "footfalls");
   s.plane_rms_uT = field(st, "plane_rms_uT", "stats.");
   s.ellipse_rms_uT = field(st, "ellipse_rms_uT", "stats.");
   s.plane_sigma_uT = field(st, "plane_sigma_uT", "stats.");
@@ -152,12 +163,110 @@ StoredCalibration parse_payload(const YAML::Node& root) {
   s.axis_ratio = field(st, "axis_ratio", "stats.");
   s.max_azimuth_gap_rad = field(st, "max_azimuth_gap_rad", "stats.");
   s.in_plane_ratio = field(st, "in_plane_ratio", "stats.");
-  s.solver_iterations = static_cast<int>(field(st, "solver_iterations", "stats."));
+  s.solver_iterations = count<int>(st, "solver_iterations");
   s.converged = need(st, "converged", "stats.").as<bool>();
   return v;
 }
 
+std::string number_text(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 6);
+  return std::string(buf, r.ptr);
+}
+
+// The whole file, refusing what is not a regular file before reading: open with O_NONBLOCK
+// (a FIFO would block the open), then fstat the descriptor that is read (no TOCTOU).
+// ENOENT is "missing"; other failures throw Corrupt.
+std::optional<std::string> read_file(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) {
+    if (errno == ENOENT) return std::nullopt;
+    throw Corrupt{"cannot be read: " + errno_text()};
+  }
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw Corrupt{"cannot be read: " + errno_text()};
+  if (!S_ISREG(st.st_mode)) throw Corrupt{S_ISDIR(st.st_mode) ? "is a directory" : "not a regular file"};
+  std::string text;
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw Corrupt{"cannot be read: " + errno_text()};
+    if (n == 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+    if (text.size() > kMaxCalibrationFileBytes)
+      throw Corrupt{"larger than " + std::to_string(kMaxCalibrationFileBytes >> 10) + " KiB: not a calibration file"};
+  }
+  return text;
+}
+
+// Where a write to `path` must go so a symbolic link stays a link: the end of its chain.
+std::filesystem::path write_target(const std::string& path) {
+  namespace fs = std::filesystem;
+  fs::path p(path);
+  for (int hops = 0; hops < 40; ++hops) {  // 40: the kernel's own limit (ELOOP)
+    std::error_code ec;
+    if (!fs::is_symlink(fs::symlink_status(p, ec))) return p;
+    const fs::path next = fs::read_symlink(p, ec);
+    if (ec) throw std::runtime_error(path + ": cannot read the symbolic link: " + ec.message());
+    p = next.is_absolute() ? next : p.parent_path() / next;
+  }
+  throw std::runtime_error(path + ": too many levels of symbolic links");
+}
+
 }  // namespace
+
+std::string implausibility(const MagnetometerCalibration& c, const PlausibilityLimits& l) {
+  const auto uT = [](double v) { return number_text(v) + " uT"; };
+  if (!c.misalignment.allFinite() || !c.hard_iron_uT.allFinite() || !c.soft_iron_correction.allFinite() ||
+      !std::isfinite(c.vertical_offset_uT) || !std::isfinite(c.field_radius_uT))
+    return "a value is not finite";
+  const double rot_error = (c.misalignment.transpose() * c.misalignment - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (rot_error > l.max_misalignment_error || c.misalignment.determinant() < 0.0)
+    return "misalignment is not a rotation (|M^T M - I| = " + number_text(rot_error) + ")";
+  if (c.hard_iron_uT.norm() > l.max_hard_iron_uT)
+    return "hard_iron_uT " + uT(c.hard_iron_uT.norm()) + " is beyond any magnetometer's range (limit " +
+           uT(l.max_hard_iron_uT) + ")";
+  if (std::abs(c.vertical_offset_uT) > l.max_hard_iron_uT)
+    return "vertical_offset_uT " + uT(c.vertical_offset_uT) + " is beyond any magnetometer's range (limit " +
+           uT(l.max_hard_iron_uT) + ")";
+  if (!(c.field_radius_uT >= l.min_field_radius_uT && c.field_radius_uT <= l.max_field_radius_uT))
+    return "field_radius_uT " + uT(c.field_radius_uT) + " is not an Earth field (plausible: " +
+           number_text(l.min_field_radius_uT) + " to " + uT(l.max_field_radius_uT) + ")";
+  // The correction is M^(1/2) scaled (symmetric positive definite), so its singular values
+  // are its eigenvalues: the scale along each ellipse axis.
+  const Eigen::Matrix2d& s = c.soft_iron_correction;
+  if (std::abs(s(0, 1) - s(1, 0)) > 1e-6 * s.norm() || s.determinant() <= 0.0 || s.trace() <= 0.0)
+    return "soft_iron_correction is not symmetric positive definite";
+  const Eigen::Vector2d sv = Eigen::JacobiSVD<Eigen::Matrix2d>(s).singularValues();
+  if (sv(1) < l.min_soft_iron_scale || sv(0) > l.max_soft_iron_scale)
+    return "soft_iron_correction scales by " + number_text(sv(1)) + " to " + number_text(sv(0)) + " (plausible: " +
+           number_text(l.min_soft_iron_scale) + " to " + number_text(l.max_soft_iron_scale) + ")";
+  if (sv(0) > l.max_soft_iron_condition * sv(1))
+    return "soft_iron_correction has axis ratio " + number_text(sv(0) / sv(1)) + " (limit " +
+           number_text(l.max_soft_iron_condition) + ")";
+  const FitStatistics& st = c.stats;
+  if (st.points < l.min_points || st.points > l.max_points)
+    return "stats.points " + std::to_string(st.points) + " outside [" + std::to_string(l.min_points) + ", " +
+           std::to_string(l.max_points) + "]";
+  if (st.footfalls > st.points) return "stats.footfalls " + std::to_string(st.footfalls) + " exceeds stats.points";
+  if (st.solver_iterations < 0 || st.solver_iterations > l.max_solver_iterations)
+    return "stats.solver_iterations " + std::to_string(st.solver_iterations) + " out of range";
+  // What heading_sigma_rad() and the keep-better rule read: a negative spread would win forever.
+  if (!(st.plane_rms_uT >= 0.0 && st.ellipse_rms_uT >= 0.0 && st.plane_sigma_uT >= 0.0 && st.ellipse_sigma_uT >= 0.0))
+    return "a stats residual is negative";
+  if (!(st.outlier_fraction >= 0.0 && st.outlier_fraction <= 1.0) || !(st.in_plane_ratio >= 0.0 && st.in_plane_ratio <= 1.0))
+    return "stats.outlier_fraction or stats.in_plane_ratio outside [0, 1]";
+  constexpr double kTwoPi = 6.283185307179586;
+  if (!(st.max_azimuth_gap_rad >= 0.0 && st.max_azimuth_gap_rad <= kTwoPi + 1e-9) ||
+      !(st.misalignment_rad >= 0.0 && st.misalignment_rad <= kTwoPi / 2 + 1e-9) || !(st.axis_ratio >= 1.0 - 1e-9))
+    return "stats angles or axis_ratio out of range";
+  return "";
+}
 
 std::string canonical_payload(const StoredCalibration& v) {
   const MagnetometerCalibration& c = v.calibration;
@@ -212,7 +321,9 @@ void save_calibration(const std::string& path, const StoredCalibration& value, c
   text += "\"\n";
 
   namespace fs = std::filesystem;
-  const fs::path target(path);
+  // Written next to and renamed onto the link's target: renaming onto the link itself would
+  // replace it with a plain file.
+  const fs::path target = write_target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   // Same directory as the target, so rename() is atomic (no cross-device move).
   std::string name = ".";
@@ -247,7 +358,7 @@ void save_calibration(const std::string& path, const StoredCalibration& value, c
     ::unlink(tmpl.c_str());
     throw std::runtime_error(path + ": close failed: " + errno_text());
   }
-  if (::rename(tmpl.c_str(), path.c_str()) != 0) {
+  if (::rename(tmpl.c_str(), target.c_str()) != 0) {
     const std::string why = errno_text();
     ::unlink(tmpl.c_str());
     throw std::runtime_error(path + ": rename failed: " + why);
@@ -263,19 +374,15 @@ void save_calibration(const std::string& path, const StoredCalibration& value, c
 LoadResult load_calibration(const std::string& path) noexcept {
   LoadResult r;
   try {
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) {
+    const std::optional<std::string> text = read_file(path);
+    if (!text) {
       r.status = LoadStatus::kMissing;
       r.message = path + ": missing";
       return r;
     }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Corrupt{"cannot be read"};
-    std::stringstream buf;
-    buf << in.rdbuf();
     YAML::Node root;
     try {
-      root = YAML::Load(buf.str());
+      root = YAML::Load(*text);
     } catch (const YAML::Exception& e) {
       throw Corrupt{"line " + std::to_string(e.mark.line + 1) + ": " + e.msg};
     }
@@ -300,14 +407,21 @@ LoadResult load_calibration(const std::string& path) noexcept {
     const std::string stored = need(root, "checksum", "").as<std::string>();
     const std::string actual = hex32(crc_of(canonical_payload(value)));
     if (stored != actual) throw Corrupt{"checksum mismatch (file says " + stored + ", content gives " + actual + ")"};
+    // After the checksum: an intact file whose values no magnetometer can have.
+    if (const std::string why = implausibility(value.calibration); !why.empty()) {
+      r.status = LoadStatus::kImplausible;
+      r.message = path + ": implausible calibration: " + why;
+      return r;
+    }
     r.status = LoadStatus::kOk;
     r.value = std::move(value);
   } catch (const Corrupt& c) {
+    // The reason may quote the file (a checksum, a yaml-cpp message): never raw bytes.
     r.status = LoadStatus::kCorrupt;
-    r.message = path + ": corrupt: " + c.why;
+    r.message = path + ": corrupt: " + pdrnav::printable(c.why, 200);
   } catch (const std::exception& e) {
     r.status = LoadStatus::kCorrupt;
-    r.message = path + ": corrupt: " + e.what();
+    r.message = path + ": corrupt: " + pdrnav::printable(e.what(), 200);
   } catch (...) {
     r.status = LoadStatus::kCorrupt;
     r.message = path + ": corrupt: unreadable";

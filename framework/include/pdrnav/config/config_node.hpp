@@ -3,6 +3,7 @@
 // throws ConfigError "FILE:LINE: key.path: what". Keys that are never read are reported by
 // reject_unknown_keys(), so a typo never passes silently.
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -52,9 +53,14 @@ class ConfigNode {
   double required_number(const std::string& key,
                          double min = -std::numeric_limits<double>::infinity(),
                          double max = std::numeric_limits<double>::infinity()) const;
+  // Integers are parsed from their digits, exact over the whole type ("9223372036854775807"
+  // stays itself); a decimal form ("5.0", "1e3") is taken when it is whole and below 2^53.
   long integer(const std::string& key, long default_value,
                long min = std::numeric_limits<long>::min(),
                long max = std::numeric_limits<long>::max()) const;
+  std::uint64_t unsigned_integer(const std::string& key, std::uint64_t default_value,
+                                 std::uint64_t min = 0,
+                                 std::uint64_t max = std::numeric_limits<std::uint64_t>::max()) const;
   bool boolean(const std::string& key, bool default_value) const;
   std::string text(const std::string& key, const std::string& default_value) const;
   std::string required_text(const std::string& key) const;
@@ -68,6 +74,10 @@ class ConfigNode {
   double as_number() const;
   std::string as_text() const;
 
+  // Largest configuration (or profile) file load_file() reads: anything bigger is not a
+  // configuration, and yaml-cpp would hold several times its size in memory.
+  static constexpr std::size_t kMaxFileBytes = std::size_t(4) << 20;
+
   // Throws for the first key of this mapping that no accessor has read.
   void reject_unknown_keys() const;
   // Throws ConfigError located at `key` (or at this node when key is empty).
@@ -78,6 +88,9 @@ class ConfigNode {
   ConfigNode(std::shared_ptr<const Document> doc, const YAML::Node& node, std::string path);
   YAML::Node lookup(const std::string& key) const;  // marks read; null node when absent
   std::size_t line_of(const std::string& key) const;
+  // The key's value as an integer in [min, max] (signed: min < 0 allowed), exactly.
+  template <typename T>
+  T whole(const std::string& key, T default_value, T min, T max) const;
 
   std::shared_ptr<const Document> doc_;
   std::unique_ptr<YAML::Node> node_;

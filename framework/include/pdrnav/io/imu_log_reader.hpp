@@ -15,6 +15,10 @@ struct ImuLogReaderOptions {
   // false: any bad row throws InputError "FILE:LINE: ...". true: a bad row is skipped and
   // counted (rows_skipped) with its first message kept in first_skip_reason.
   bool skip_bad_rows = false;
+  // Bytes asked of the file per read (compressed bytes for gzip). Only tests and fuzzing
+  // change it: a tiny block makes every line cross refills. Clamped to [1, 1 MiB]; a line
+  // may be up to 1 MiB long whatever the block size.
+  std::size_t block_size = std::size_t(1) << 20;
 };
 
 struct ImuLogReaderStats {
