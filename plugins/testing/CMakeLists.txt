@@ -9,7 +9,7 @@ pdrnav_add_plugin(pdrnav_fixed_offset fixed_offset_plugin.cpp OUTPUT_DIRECTORY $
 install(TARGETS pdrnav_null pdrnav_fixed_offset LIBRARY DESTINATION ${PDRNAV_INSTALL_PLUGIN_DIR})
 
 set(PDRNAV_ABI_FIXTURES)
-foreach(fixture wrong_major newer_minor short_struct no_entry)
+foreach(fixture wrong_major newer_minor short_struct no_entry unterminated_contexts)
   pdrnav_add_plugin(pdrnav_fixture_${fixture} fixtures/abi_fixture.c OUTPUT_DIRECTORY ${PDRNAV_BUILD_FIXTURE_DIR})
   string(TOUPPER ${fixture} upper)
   target_compile_definitions(pdrnav_fixture_${fixture} PRIVATE FIXTURE_${upper})
@@ -20,6 +20,12 @@ pdrnav_add_plugin(pdrnav_fixture_misbehaving fixtures/misbehaving_plugin.cpp OUT
 pdrnav_add_plugin(pdrnav_fixture_create_throws fixtures/misbehaving_plugin.cpp OUTPUT_DIRECTORY ${PDRNAV_BUILD_FIXTURE_DIR})
 target_compile_definitions(pdrnav_fixture_create_throws PRIVATE FIXTURE_CREATE_THROWS)
 list(APPEND PDRNAV_ABI_FIXTURES pdrnav_fixture_misbehaving pdrnav_fixture_create_throws)
+# Crashes, exits, hangs or prints on purpose: the process-isolation tests.
+pdrnav_add_plugin(pdrnav_fixture_hostile fixtures/hostile_plugin.c OUTPUT_DIRECTORY ${PDRNAV_BUILD_FIXTURE_DIR})
+# POSIX for write() and raise(); still C99.
+set_target_properties(pdrnav_fixture_hostile PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_definitions(pdrnav_fixture_hostile PRIVATE _POSIX_C_SOURCE=200809L)
+list(APPEND PDRNAV_ABI_FIXTURES pdrnav_fixture_hostile)
 
 # The ABI tests depend on these.
 add_custom_target(pdrnav_test_plugins DEPENDS pdrnav_null pdrnav_fixed_offset ${PDRNAV_ABI_FIXTURES})

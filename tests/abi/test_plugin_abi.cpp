@@ -91,6 +91,14 @@ TEST(PluginAbi, MissingEntryPointIsRefused) {
   EXPECT_HAS(e, "no entry point pdrnav_plugin_entry()");
 }
 
+// A contexts list that lacks its NULL is read up to its 64th entry and never beyond (the
+// bound was checked after reading element 64: an ASan global-buffer-overflow).
+TEST(PluginAbi, ContextsListWithoutItsNullIsBoundedAt64) {
+  const auto lib = PluginLibrary::open(fixture("unterminated_contexts"));
+  EXPECT_EQ(lib->info().contexts.size(), 64u);
+  EXPECT_EQ(lib->info().contexts.back(), "outdoor");
+}
+
 TEST(PluginAbi, CreateThatThrowsIsReportedWithItsMessage) {
   std::vector<std::string> logged;
   std::vector<std::string> warnings;

@@ -1,8 +1,10 @@
 #include "pdrnav/aiding/heading_aid_loader.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 
+#include "pdrnav/aiding/isolated_heading_aid.hpp"
 #include "pdrnav/aiding/plugin_error.hpp"
 #include "pdrnav/aiding/plugin_heading_aid.hpp"
 #include "pdrnav/aiding/plugin_registry.hpp"
@@ -20,6 +22,14 @@ bool valid_instance_name(const std::string& s) {
           c == '.'))
       return false;
   return true;
+}
+
+// The plugins this repository ships (plugins/magnetometer, plugins/testing). Found by type in
+// pdrnav's own plugin directories they are built-in and run in-process by default; any other
+// library (a plugin_path or $PDRNAV_PLUGIN_PATH copy, an explicit `library:`, a third-party
+// plugin installed next to them) runs in a child process.
+bool shipped_type(const std::string& type) {
+  return type == "magnetometer" || type == "null" || type == "fixed-offset";
 }
 
 fs::path resolve(const fs::path& base, const std::string& p) {
@@ -54,27 +64,44 @@ std::vector<std::unique_ptr<HeadingAid>> load_heading_aids(const ConfigNode& aid
       def.fail("type", "is empty or YAML null; quote a plugin name that YAML reads as null: type: \"null\"");
     const std::string library = def.text("library", "");
     const bool optional = def.boolean("optional", false);
+    const std::string isolation =
+        def.has("isolation") ? def.choice("isolation", "process", {"process", "in-process"}) : std::string();
+    const bool has_timeout = def.has("timeout_ms");
+    const std::chrono::milliseconds timeout(
+        def.integer("timeout_ms", IsolatedHeadingAid::kDefaultTimeout.count(), 1, 3'600'000));
     std::optional<ConfigNode> params = def.find_child("params");
     if (params && !params->is_map()) def.fail("params", "expected a mapping of the instance's parameters");
     def.reject_unknown_keys();
     if (type.empty() && library.empty()) def.fail("", "needs a type (plugin name) or a library (file)");
 
     try {
-      std::shared_ptr<const PluginLibrary> lib;
-      if (library.empty()) {
-        lib = registry.for_type(type);
-      } else {
-        lib = registry.at(resolve(base, library));
-        if (!type.empty() && lib->info().name != type)
+      const fs::path file = library.empty() ? registry.file_for_type(type) : resolve(base, library);
+      const bool builtin = library.empty() && shipped_type(type) && PluginSearchPath::in_builtin_directory(file);
+      const bool isolate = isolation.empty() ? !builtin : isolation == "process";
+      if (has_timeout && !isolate)
+        def.fail("timeout_ms", "is the watchdog of an isolated instance; this one runs in-process (isolation: " +
+                                   std::string(isolation.empty() ? "in-process, the default for a built-in" : isolation) +
+                                   ")");
+      // Isolated, this runs in the child (see IsolatedHeadingAid): everything from dlopen on.
+      auto make = [&](PluginLogSink sink) {
+        std::shared_ptr<const PluginLibrary> lib = registry.at(file);
+        if (library.empty() && lib->info().name != type)
+          throw PluginError(file.string() + ": declares plugin '" + lib->info().name + "', expected '" + type + "'");
+        if (!library.empty() && !type.empty() && lib->info().name != type)
           throw PluginError(lib->info().path + ": declares plugin '" + lib->info().name + "', but type is '" + type +
                             "'");
+        auto host = std::make_unique<PluginHostServices>(name, params, std::move(sink));
+        PluginHostServices& host_ref = *host;
+        if (site) host_ref.set_site_field(*site);
+        auto aid = std::make_unique<PluginHeadingAid>(std::move(lib), name, std::move(host));
+        host_ref.reject_unknown_params();  // ConfigError: a typo is fatal even when optional
+        return aid;
+      };
+      if (isolate) {
+        aids.push_back(std::make_unique<IsolatedHeadingAid>(name, make, log, timeout));
+      } else {
+        aids.push_back(make(log));
       }
-      auto host = std::make_unique<PluginHostServices>(name, params, log);
-      PluginHostServices& host_ref = *host;
-      if (site) host_ref.set_site_field(*site);
-      auto aid = std::make_unique<PluginHeadingAid>(std::move(lib), name, std::move(host));
-      host_ref.reject_unknown_params();  // ConfigError: a typo is fatal even when optional
-      aids.push_back(std::move(aid));
     } catch (const PluginError& e) {
       const PluginError located(name, e.message(), def.where());
       if (!optional) throw located;

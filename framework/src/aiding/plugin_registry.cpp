@@ -18,14 +18,19 @@ std::shared_ptr<const PluginLibrary> PluginRegistry::at(const fs::path& file) {
   return lib;
 }
 
-std::shared_ptr<const PluginLibrary> PluginRegistry::for_type(const std::string& type) {
+fs::path PluginRegistry::file_for_type(const std::string& type) const {
   const auto file = path_.find(type);
   if (!file)
     throw PluginError("no library for plugin type '" + type + "' (" + PluginSearchPath::library_file_name(type) +
                       "; looked in: " + path_.describe() + ")");
-  auto lib = at(*file);
+  return *file;
+}
+
+std::shared_ptr<const PluginLibrary> PluginRegistry::for_type(const std::string& type) {
+  const fs::path file = file_for_type(type);
+  auto lib = at(file);
   if (lib->info().name != type)
-    throw PluginError(file->string() + ": declares plugin '" + lib->info().name + "', expected '" + type + "'");
+    throw PluginError(file.string() + ": declares plugin '" + lib->info().name + "', expected '" + type + "'");
   return lib;
 }
 

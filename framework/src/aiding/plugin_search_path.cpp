@@ -30,12 +30,29 @@ PluginSearchPath PluginSearchPath::standard(const std::vector<fs::path>& first) 
       start = end + 1;
     }
   }
+  for (auto& d : builtin_directories()) dirs.push_back(std::move(d));
+  return PluginSearchPath(std::move(dirs));
+}
+
+std::vector<fs::path> PluginSearchPath::builtin_directories() {
+  std::vector<fs::path> dirs;
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) dirs.push_back(exe.parent_path().parent_path() / PDRNAV_INSTALL_LIBDIR_NAME / "pdrnav" / "plugins");
   dirs.emplace_back(PDRNAV_BUILD_PLUGIN_DIR);
   dirs.emplace_back(PDRNAV_INSTALL_PLUGIN_DIR);
-  return PluginSearchPath(std::move(dirs));
+  return dirs;
+}
+
+bool PluginSearchPath::in_builtin_directory(const fs::path& file) {
+  std::error_code ec;
+  const fs::path dir = fs::weakly_canonical(file, ec).parent_path();
+  if (ec) return false;
+  for (const auto& d : builtin_directories()) {
+    std::error_code ec2;
+    if (fs::weakly_canonical(d, ec2) == dir && !ec2) return true;
+  }
+  return false;
 }
 
 std::string PluginSearchPath::describe() const {

@@ -1,5 +1,7 @@
 #include "pdrnav/io/csv_output_file.hpp"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
 
@@ -7,15 +9,18 @@
 
 namespace pdrnav {
 
-CsvOutputFile::CsvOutputFile(const std::string& path, const char* header, const char* what) : path_(path) {
+CsvOutputFile::CsvOutputFile(const std::string& path, const char* header, const char* what, bool durable)
+    : path_(path), durable_(durable) {
   if (path == "-") {
-    file_ = stdout;
+    stdout_ = std::make_unique<PrivateStdout>();
+    file_ = stdout_->stream();
   } else {
     file_ = std::fopen(path.c_str(), "w");
     owned_ = true;
     if (!file_) throw InputError(path, 0, std::string("cannot write ") + what + ": " + std::strerror(errno));
   }
   std::fprintf(file_, "%s\n", header);
+  flush();
 }
 
 CsvOutputFile::~CsvOutputFile() {
@@ -27,20 +32,23 @@ CsvOutputFile::~CsvOutputFile() {
 }
 
 void CsvOutputFile::end_row() {
-  // Flushing every few rows costs nothing at footfall rate and keeps a live file complete up
-  // to the last stride if the process dies.
-  if (++rows_ % 16 == 0) flush();
+  ++rows_;
+  flush();
 }
 
 void CsvOutputFile::flush() {
-  if (file_ && std::fflush(file_) != 0) throw InputError(path_, 0, std::string("write failed: ") + std::strerror(errno));
+  if (!file_) return;
+  if (std::fflush(file_) != 0) throw InputError(path_, 0, std::string("write failed: ") + std::strerror(errno));
+  // A pipe or a terminal cannot be synced (EINVAL): durable means "as far as a file goes".
+  if (durable_ && ::fsync(::fileno(file_)) != 0 && errno != EINVAL && errno != EROFS && errno != ENOTSUP)
+    throw InputError(path_, 0, std::string("fsync failed: ") + std::strerror(errno));
 }
 
 void CsvOutputFile::close() {
   if (!file_) return;
   std::FILE* f = file_;
   file_ = nullptr;
-  const bool failed = std::fflush(f) != 0 || (owned_ && std::fclose(f) != 0);
+  const bool failed = stdout_ ? !stdout_->close() : std::fflush(f) != 0 || (owned_ && std::fclose(f) != 0);
   if (failed) throw InputError(path_, 0, std::string("write failed: ") + std::strerror(errno));
 }
 

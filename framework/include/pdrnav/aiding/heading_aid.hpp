@@ -25,6 +25,9 @@ struct HeadingOutput {
   std::uint32_t flags = 0;               // PDRNAV_FLAG_* from the ABI
   std::string status;                    // one line for people
   std::vector<std::pair<std::string, double>> values;  // named diagnostics to log/publish
+  // Why the host refused a heading the plugin gave (an implausible variance: see
+  // plugin_output_validation.hpp); kind is then none. Empty when nothing was refused.
+  std::string refused;
 };
 
 class HeadingAid {
@@ -42,6 +45,10 @@ class HeadingAid {
   // conventional initial heading, whatever its variance).
   virtual HeadingOutput on_footfall(const Footfall& footfall, std::span<const NavigatedSample> samples,
                                     double fused_heading_rad, double fused_variance_rad2, bool fused_absolute) = 0;
+  // Why the instance was taken out of the run (an isolated plugin that crashed, exited or
+  // hung: "crashed (Segmentation fault) at footfall 41 (t = 52.3 s)"); empty while it works.
+  // A disabled instance says nothing (kind none) for the rest of the run.
+  virtual std::string disabled_reason() const { return {}; }
 };
 
 }  // namespace pdrnav

@@ -11,6 +11,14 @@
 //         library: path/to/x.so   # optional explicit file instead of the type lookup (with
 //                                 #   type too, the library must declare that name)
 //         optional: false         # true: a load/create failure is a warning, not an error
+//         isolation: process      # process: the plugin runs in a child process of its own
+//                                 #   (IsolatedHeadingAid); in-process: dlopen'd into pdrnav.
+//                                 #   Default: in-process for a built-in (a plugin pdrnav ships,
+//                                 #   found by type in pdrnav's own plugin directories), process
+//                                 #   for everything else (plugin_path, $PDRNAV_PLUGIN_PATH,
+//                                 #   an explicit library)
+//         timeout_ms: 2000        # isolated only: the watchdog; a call unanswered this long
+//                                 #   kills the child and disables the instance
 //         params: { ... }         # the instance's own parameters (read by the plugin; keys
 //                                 #   it did not read by the end of create are rejected)
 //

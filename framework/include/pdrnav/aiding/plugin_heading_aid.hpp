@@ -33,6 +33,9 @@ class PluginHeadingAid final : public HeadingAid {
   // Absolute headings come back wrapped to [0, 2pi), corrections to (-pi, pi].
   HeadingOutput on_footfall(const Footfall& footfall, std::span<const NavigatedSample> samples,
                             double fused_heading_rad, double fused_variance_rad2, bool fused_absolute) override;
+  // The plugin's raw output, unvalidated (an isolated instance's child sends it to the parent,
+  // which validates it there). Throws PluginError when the call returns PDRNAV_ERROR.
+  pdrnav_heading_output call_on_footfall(const pdrnav_footfall& in, const pdrnav_samples& samples);
 
   const PluginInfo& info() const { return library_->info(); }
   const std::shared_ptr<const PluginLibrary>& library() const { return library_; }

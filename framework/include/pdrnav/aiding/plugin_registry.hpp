@@ -31,6 +31,9 @@ class PluginRegistry {
   // The library of a plugin type (pdrnav_<type>.so on the search path); its descriptor name
   // must be `type`. Throws PluginError saying where it looked.
   std::shared_ptr<const PluginLibrary> for_type(const std::string& type);
+  // The file for_type() would open, without opening it (an isolated instance opens it in its
+  // own process). Throws the same PluginError when there is none.
+  std::filesystem::path file_for_type(const std::string& type) const;
   // An explicit library file.
   std::shared_ptr<const PluginLibrary> at(const std::filesystem::path& file);
   // Every *.so on the search path, each loaded or refused.

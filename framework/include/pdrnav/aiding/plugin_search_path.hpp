@@ -17,6 +17,10 @@ class PluginSearchPath {
  public:
   explicit PluginSearchPath(std::vector<std::filesystem::path> directories);
   static PluginSearchPath standard(const std::vector<std::filesystem::path>& first = {});
+  // pdrnav's own plugin directories (3. to 5. above), where its built-in plugins live.
+  static std::vector<std::filesystem::path> builtin_directories();
+  // Whether `file` lies directly in one of builtin_directories() (symlinks resolved).
+  static bool in_builtin_directory(const std::filesystem::path& file);
 
   const std::vector<std::filesystem::path>& directories() const { return dirs_; }
   // "a, b, c" for error messages.

@@ -16,7 +16,7 @@ namespace pdrnav {
 
 class AidLogWriter {
  public:
-  explicit AidLogWriter(const std::string& path) : file_(path, header(), "aid log") {}
+  explicit AidLogWriter(const std::string& path, bool durable = false) : file_(path, header(), "aid log", durable) {}
   void write(double t, std::uint64_t footfall, const std::string& instance, bool active, const HeadingOutput& out);
   void close() { file_.close(); }
   static const char* header();

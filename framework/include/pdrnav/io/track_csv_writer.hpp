@@ -2,8 +2,9 @@
 // Writes the track CSV: one row per footfall, header
 //   t,x,y,z,heading_deg,vx,vy,vz,roll_deg,pitch_deg,step_m,sigma_xy_m,sigma_heading_deg,pdr_heading_deg,source,context
 // x east, y north, z up (m from the start); headings in compass degrees clockwise from north.
-// Rows are flushed as they go out in blocks, and always on close or destruction, so an error
-// later in the input never loses what was already written.
+// Every row is flushed as it goes out (durable: fsync'ed too), and always on close or
+// destruction, so an error later in the input or a killed process never loses what was
+// already written.
 #include <string>
 
 #include "pdrnav/io/csv_output_file.hpp"
@@ -14,7 +15,8 @@ namespace pdrnav {
 
 class TrackCsvWriter {
  public:
-  explicit TrackCsvWriter(const std::string& path) : file_(path, header(), "track") {}  // "-": stdout
+  // "-": stdout. durable: fsync after every row.
+  explicit TrackCsvWriter(const std::string& path, bool durable = false) : file_(path, header(), "track", durable) {}
 
   void write(const TrackPoint& p);
   void flush() { file_.flush(); }

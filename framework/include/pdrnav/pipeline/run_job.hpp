@@ -26,6 +26,9 @@ struct RunRequest {
   std::function<void(const std::string&)> warn;
   // Pass the plugins' info lines too (e.g. each background calibration), not only warnings.
   bool verbose = false;
+  // fsync the track and the aid log after every row (each row is flushed anyway): a power
+  // cut, not only a killed process, then loses at most the footfall in progress.
+  bool durable = false;
 };
 
 // What one heading-aiding instance said over the run.
@@ -35,6 +38,9 @@ struct AidSummary {
   std::uint64_t spoke = 0;       // with a heading or a correction
   std::uint64_t disturbed = 0;   // with PDRNAV_FLAG_DISTURBED
   std::string last_status;
+  std::uint64_t refused = 0;     // outputs refused as implausible (plugin_output_validation.hpp)
+  std::string first_refusal;     // why, the first time
+  std::string disabled;          // why the instance was taken out of the run, "" if it never was
 };
 
 struct RunSummary {

@@ -1,0 +1,78 @@
+#include "pdrnav/aiding/plugin_abi_conversion.hpp"
+
+#include <sstream>
+
+namespace pdrnav {
+
+namespace {
+void copy3(double* out, const Eigen::Vector3d& v) {
+  out[0] = v.x();
+  out[1] = v.y();
+  out[2] = v.z();
+}
+}  // namespace
+
+pdrnav_footfall to_abi_footfall(const Footfall& f, double fused_heading, double fused_variance, bool fused_absolute) {
+  pdrnav_footfall o{};
+  o.struct_size = sizeof o;
+  o.stance_samples = f.stance_samples;
+  o.index = f.index;
+  o.t = f.t;
+  o.stance_start_t = f.stance_start_t;
+  copy3(o.position, f.position);
+  copy3(o.velocity, f.velocity);
+  o.attitude_wxyz[0] = f.attitude.w();
+  o.attitude_wxyz[1] = f.attitude.x();
+  o.attitude_wxyz[2] = f.attitude.y();
+  o.attitude_wxyz[3] = f.attitude.z();
+  copy3(o.step, f.step);
+  o.heading_rad = f.heading_rad;
+  o.heading_increment_rad = f.heading_increment_rad;
+  o.dt_since_last = f.dt_since_last;
+  o.turn_rate_rad_s = f.turn_rate_rad_s;
+  o.gyro_z_rad_s = f.gyro_z_rad_s;
+  o.accel_roll_rad = f.accel_roll_rad;
+  o.accel_pitch_rad = f.accel_pitch_rad;
+  copy3(o.mean_specific_force, f.mean_specific_force);
+  copy3(o.mean_mag, f.mean_mag);
+  o.has_mag = f.has_mag ? 1 : 0;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) o.position_covariance[3 * r + c] = f.position_covariance(r, c);
+  o.heading_variance = f.heading_variance;
+  copy3(o.gyro_bias, f.gyro_bias);
+  copy3(o.accel_bias, f.accel_bias);
+  o.fused_heading_rad = fused_heading;
+  o.fused_heading_variance_rad2 = fused_variance;
+  o.fused_heading_absolute = fused_absolute ? 1 : 0;
+  o.rest_heading_correction_rad = f.rest_heading_correction_rad;
+  copy3(o.rest_position_correction, f.rest_position_correction);
+  return o;
+}
+
+void to_abi_samples(std::span<const NavigatedSample> samples, std::vector<pdrnav_imu_sample>& out) {
+  out.resize(samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    pdrnav_imu_sample& o = out[i];
+    o = pdrnav_imu_sample{};
+    const ImuSample& raw = samples[i].raw;
+    o.t = raw.t;
+    copy3(o.gyro, raw.gyro);
+    copy3(o.accel, raw.accel);
+    copy3(o.mag, raw.mag);
+    o.has_mag = raw.has_mag ? 1 : 0;
+    const Eigen::Quaterniond& q = samples[i].attitude;
+    o.attitude_wxyz[0] = q.w();
+    o.attitude_wxyz[1] = q.x();
+    o.attitude_wxyz[2] = q.y();
+    o.attitude_wxyz[3] = q.z();
+    o.stance = samples[i].stance ? 1 : 0;
+  }
+}
+
+std::string footfall_where(std::uint64_t index, double t) {
+  std::ostringstream s;
+  s << "at footfall " << index << " (t = " << t << " s)";
+  return s.str();
+}
+
+}  // namespace pdrnav

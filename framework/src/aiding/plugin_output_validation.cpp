@@ -1,0 +1,82 @@
+#include "pdrnav/aiding/plugin_output_validation.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <numbers>
+#include <sstream>
+
+#include "pdrnav/aiding/plugin_error.hpp"
+#include "pdrnav/sdk/angles.hpp"
+
+namespace pdrnav {
+
+namespace {
+
+// Up to the first NUL or the array's end; control characters would break a log line.
+std::string fixed_text(const char* s, std::size_t size) {
+  std::string t(s, strnlen(s, size));
+  for (char& c : t)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  return t;
+}
+
+std::string number_text(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+HeadingOutput validate_plugin_output(const pdrnav_heading_output& out, const std::string& where) {
+  HeadingOutput r;
+  switch (out.kind) {
+    case PDRNAV_OUTPUT_NONE: r.kind = HeadingOutput::Kind::none; break;
+    case PDRNAV_OUTPUT_ABSOLUTE_HEADING: r.kind = HeadingOutput::Kind::absolute_heading; break;
+    case PDRNAV_OUTPUT_HEADING_CORRECTION: r.kind = HeadingOutput::Kind::heading_correction; break;
+    default: throw PluginError("on_footfall returned unknown output kind " + std::to_string(out.kind) + " " + where);
+  }
+  if (r.kind != HeadingOutput::Kind::none) {
+    if (!std::isfinite(out.heading_rad))
+      throw PluginError("on_footfall returned a non-finite heading (" + number_text(out.heading_rad) + ") " + where);
+    if (!std::isfinite(out.variance_rad2) || !(out.variance_rad2 > 0.0))
+      throw PluginError("on_footfall returned a variance that is not finite and positive (" +
+                        number_text(out.variance_rad2) + ") " + where);
+    double h = out.heading_rad;
+    if (r.kind == HeadingOutput::Kind::absolute_heading) {
+      h = angles::wrap_two_pi(h);
+    } else {
+      h = angles::wrap_pi(h);
+      if (h <= -std::numbers::pi) h += angles::kTwoPi;  // the documented (-pi, pi]
+    }
+    r.heading_rad = h;
+    r.variance_rad2 = out.variance_rad2;
+  }
+  if (out.value_count > PDRNAV_MAX_VALUES)
+    throw PluginError("on_footfall returned value_count " + std::to_string(out.value_count) + " > " +
+                      std::to_string(PDRNAV_MAX_VALUES) + " " + where);
+  r.flags = out.flags;
+  r.status = fixed_text(out.status, sizeof out.status);
+  r.values.reserve(out.value_count);
+  for (std::uint32_t i = 0; i < out.value_count; ++i)
+    r.values.emplace_back(fixed_text(out.values[i].name, sizeof out.values[i].name), out.values[i].value);
+
+  if (r.kind != HeadingOutput::Kind::none) {
+    constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+    const double sigma = std::sqrt(r.variance_rad2);
+    const char* bound = sigma > kMaxPluginHeadingSigmaRad   ? "above the plausible 180 deg: it says nothing"
+                        : sigma < kMinPluginHeadingSigmaRad ? "below the plausible 0.01 deg: no heading aid is that sure"
+                                                            : nullptr;
+    if (bound) {
+      r.refused = "variance " + number_text(r.variance_rad2) + " rad^2 (sigma " + number_text(sigma * kRadToDeg) +
+                  " deg) " + bound + " " + where;
+      r.status = "refused: " + r.refused;
+      r.kind = HeadingOutput::Kind::none;
+      r.heading_rad = 0.0;
+      r.variance_rad2 = 0.0;
+    }
+  }
+  return r;
+}
+
+}  // namespace pdrnav
