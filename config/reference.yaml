@@ -20,6 +20,8 @@ pdr:
     max_gap_s: 0.02              # forward steps longer than this are counted as gaps and resynchronise the clock
     max_step_s: 0.05             # the longest step ever integrated at once (after a gap), s
     min_dt_fraction: 0.5         # a repeated timestamp with new data advances by this x the nominal dt
+    clock_jump_s: 1.0            # a step back this long is a clock jump: a new segment (the track goes on), not a late row, s
+    min_rate_hz: 40              # a log sampled slower is an error: too few samples per stance to detect and use it, Hz
 
   detector:                      # zero-velocity (stance) detector: SHOE/GLRT with an adaptive threshold
     window_s: 0.025              # SHOE window, s (odd number of samples, at least 3)
@@ -84,6 +86,14 @@ pdr:
 #       type: magnetometer       # plugin name: library pdrnav_<type, - as _>.so on the search path
 #       library: ""              # or an explicit .so path instead of the type lookup
 #       optional: false          # true: if it fails to load or create, warn and run without it
+#       isolation: in-process    # process: the plugin runs in a child process of its own, so a
+#                                # crash, exit() or hang disables only this instance (with a
+#                                # warning) and its printf never reaches the track. Default:
+#                                # in-process for pdrnav's own plugins (magnetometer, null,
+#                                # fixed-offset found by type in pdrnav's plugin directories),
+#                                # process for every other library (docs/plugin-guide.md)
+#       timeout_ms: 2000         # isolated only: a call (create, seed, on_footfall) unanswered
+#                                # this long kills the child and disables the instance
 #       params: {}               # the instance's own parameters (the plugin documents them;
 #                                # keys the plugin does not read are errors)
 #

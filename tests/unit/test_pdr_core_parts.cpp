@@ -208,5 +208,62 @@ TEST(PdrCore, IrregularTimestampsAreCountedNeverFatal) {
   EXPECT_LT(core.state().p.norm(), 0.05);
 }
 
+// A clock stepped back is a new segment on a continuous navigation clock; a stray row that
+// jumps back alone is undone when the old clock resumes.
+TEST(TimestampGuard, AJumpBackIsANewSegmentAndAStrayRowIsNot) {
+  TimestampGuard g{TimingParameters{}};
+  g.set_nominal_dt(0.01);
+  ImuSample s;
+  double nav = 0.0;
+  for (int k = 0; k <= 100; ++k) {
+    s.t = 0.01 * k;
+    s.gyro.x() = k;  // new data each row (not duplicates)
+    g.step(s);
+    nav = s.t;
+  }
+  s.t = 1.01 - 200.0;
+  s.gyro.x() = 101;
+  EXPECT_NEAR(g.step(s), 0.01, 1e-12);
+  EXPECT_NEAR(s.t, nav + 0.01, 1e-9);  // continuous
+  for (int k = 102; k < 120; ++k) {
+    s.t = 0.01 * k - 200.0;
+    s.gyro.x() = k;
+    EXPECT_NEAR(g.step(s), 0.01, 1e-9);
+    EXPECT_NEAR(s.t, 0.01 * k, 1e-9);
+  }
+  EXPECT_EQ(g.stats().clock_jumps, 1u);
+  EXPECT_EQ(g.stats().time_reversals, 0u);
+  EXPECT_NEAR(g.stats().first_jump.jump_s, 200.0, 1e-9);
+  EXPECT_NEAR(g.stats().time_shift_s, 200.0, 1e-9);
+
+  TimestampGuard h{TimingParameters{}};
+  h.set_nominal_dt(0.01);
+  for (int k = 0; k < 200; ++k) {
+    s.t = 0.01 * k - (k == 100 ? 200.0 : 0.0);
+    s.gyro.x() = k;
+    const double dt = h.step(s);
+    if (k > 0) {
+      EXPECT_GT(dt, 0.0) << k;  // every row integrated
+    }
+    if (k > 100) {
+      EXPECT_NEAR(s.t, 0.01 * k, 1e-9) << k;
+    }
+  }
+  EXPECT_EQ(h.stats().clock_jumps, 0u);
+  EXPECT_EQ(h.stats().stray_rows, 1u);
+  EXPECT_EQ(h.stats().time_shift_s, 0.0);
+}
+
+TEST(TimestampGuard, TimestampsADoubleCannotResolveAreErrors) {
+  TimestampGuard g{TimingParameters{}};
+  ImuSample s;
+  s.t = 1.7e9;  // Unix time in s: fine (0.24 us)
+  EXPECT_NO_THROW(g.step(s));
+  s.t = 1e15;
+  EXPECT_THROW(g.step(s), SampleTimeError);
+  s.t = std::nan("");
+  EXPECT_THROW(g.step(s), SampleTimeError);
+}
+
 }  // namespace
 }  // namespace pdrnav

@@ -25,7 +25,7 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--config", opt->config, "Deployment configuration (YAML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--input", opt->input, "IMU log")->required();
   cmd->add_option("--sensor", opt->sensor, "Sensor profile name or path");
-  cmd->add_option("--min-time", opt->min_time_s, "Repeat the core until this many seconds have passed")->check(CLI::Range(0.0, 600.0));
+  cmd->add_option("--min-time", opt->min_time_s, "Repeat the core until this many seconds have passed")->check(finite_number())->check(CLI::Range(0.0, 600.0));
   cmd->add_flag("--json", opt->json, "Print one JSON object");
   cmd->callback([opt]() {
     RunRequest req;

@@ -18,6 +18,7 @@
 #include "commands.hpp"
 #include "pdrnav/common/json_writer.hpp"
 #include "pdrnav/io/imu_log_reader.hpp"
+#include "pdrnav/io/output_guard.hpp"
 #include "pdrnav/io/sensor_profile_locator.hpp"
 #include "pdrnav/magnetometer/calibration_gates.hpp"
 #include "pdrnav/magnetometer/calibration_store.hpp"
@@ -262,15 +263,22 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--input", opt->input, "IMU log with magnetometer columns (canonical CSV or a sensor's own CSV, optionally .gz)")->required();
   cmd->add_option("--sensor", opt->sensor, "Sensor profile name or path; overrides the config's input.sensor");
   cmd->add_option("--config", opt->config, "Deployment configuration (YAML) for the PDR parameters")->check(CLI::ExistingFile);
-  cmd->add_option("--output", opt->output, "Calibration file to write (YAML), only if the gates accept")->required();
-  cmd->add_option("--plot", opt->plot, "SVG of the fit (raw points by Huber weight, ellipse, centre, corrected circle)");
-  cmd->add_option("--from", opt->from, "Use footfalls at or after this log time (s)");
-  cmd->add_option("--to", opt->to, "Use footfalls at or before this log time (s)");
+  cmd->add_option("--output", opt->output, "Calibration file to write (YAML), only if the gates accept; replaced if it exists")->required();
+  cmd->add_option("--plot", opt->plot, "SVG of the fit (raw points by Huber weight, ellipse, centre, corrected circle); overwritten if it exists");
+  cmd->add_option("--from", opt->from, "Use footfalls at or after this log time (s)")->check(finite_number());
+  cmd->add_option("--to", opt->to, "Use footfalls at or before this log time (s)")->check(finite_number());
   cmd->add_option("--min-points", opt->min_points, "Gate: fewest footfalls (default 12)");
-  cmd->add_option("--max-gap-deg", opt->max_gap_deg, "Gate: largest azimuth gap between footfalls (default 45)");
+  cmd->add_option("--max-gap-deg", opt->max_gap_deg, "Gate: largest azimuth gap between footfalls (default 45)")
+      ->check(finite_number());
   cmd->add_flag("--json", opt->json, "Print the summary as one JSON object");
   cmd->add_flag("--no-progress", opt->no_progress, "Never draw the progress bar");
   cmd->callback([opt]() {
+    OutputGuard()
+        .input("--input", opt->input)
+        .input("--config", opt->config)
+        .output("--output", opt->output)
+        .output("--plot", opt->plot)
+        .check();
     const RunConfig config = opt->config.empty() ? RunConfig{} : load_run_config(opt->config);
     const std::string sensor = opt->sensor.empty() ? config.sensor_profile : opt->sensor;
     const SensorProfile profile = load_sensor_profile(sensor, opt->config);

@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "pdrnav/io/imu_csv_writer.hpp"
 #include "pdrnav/io/imu_log_reader.hpp"
+#include "pdrnav/io/output_guard.hpp"
 #include "pdrnav/io/sensor_profile_locator.hpp"
 #include "progress_bar.hpp"
 
@@ -23,10 +24,11 @@ void add_convert_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("convert", "Convert an IMU log to canonical CSV (s, rad/s, m/s^2, uT, body FLU)");
   cmd->add_option("--input", opt->input, "IMU log (.csv or .csv.gz)")->required();
   cmd->add_option("--sensor", opt->sensor, "Sensor profile name or path (default: canonical input)");
-  cmd->add_option("--output", opt->output, "Canonical CSV to write")->required();
+  cmd->add_option("--output", opt->output, "Canonical CSV to write (overwritten if it exists)")->required();
   cmd->add_option("--repeat", opt->repeat, "Write the log this many times back to back, times continuing")
       ->check(CLI::Range(1, 100000));
   cmd->callback([opt]() {
+    OutputGuard().input("--input", opt->input).output("--output", opt->output).check();
     const SensorProfile profile = load_sensor_profile(opt->sensor);
     std::unique_ptr<ImuCsvWriter> out;
     ProgressBar bar("pdrnav convert");

@@ -13,6 +13,7 @@
 #include "pdrnav/eval/stride_metrics.hpp"
 #include "pdrnav/eval/track_file.hpp"
 #include "pdrnav/eval/truth_scoring.hpp"
+#include "pdrnav/io/output_guard.hpp"
 
 namespace pdrnav::cli {
 
@@ -57,6 +58,7 @@ void add_evaluate_command(CLI::App& app) {
       cmd->add_option("--match-tolerance", opt->tolerance_s,
                       "Seconds within which a footfall counts as a GCP stride's footfall")
           ->capture_default_str()
+          ->check(finite_number())
           ->check(CLI::Range(0.0, 10.0));
   cmd->add_flag("--json", opt->json, "Print one JSON object instead of a table");
   auto* align =
@@ -65,6 +67,7 @@ void add_evaluate_command(CLI::App& app) {
                       "its start to match the truth's direction at the first footfall at least "
                       "METRES away (no mirror)")
           ->type_name("METRES")
+          ->check(finite_number())
           ->check(CLI::PositiveNumber);
   auto* aid_log = cmd->add_option("--aid-log", opt->aid_log,
                                   "With --truth: also score the aids' disturbance flags (`pdrnav run --aid-log`) "
@@ -73,13 +76,24 @@ void add_evaluate_command(CLI::App& app) {
   aid_log->needs(truth);
   auto* per_stride = cmd->add_option("--per-stride", opt->per_stride,
                                      "With --gcp or --truth: write one CSV row per stride (t, distance, position "
-                                     "error, stride length against the truth's, heading error of the stride)")
+                                     "error, stride length against the truth's, heading error of the stride); overwritten if it exists")
                          ->type_name("FILE");
   per_stride->excludes("--loop");
   strides->needs(gcp);
   tolerance->needs(gcp);
   align->needs(truth);
   cmd->callback([opt, truth] {
+    if (!opt->per_stride.empty()) {
+      OutputGuard guard;
+      guard.input("track", opt->track).input("--gcp", opt->gcp).input("--aid-log", opt->aid_log);
+      if (!opt->gcp.empty())
+        guard.input("--stride-times", eval::resolve_stride_times_path(opt->gcp, opt->stride_times));
+      if (!opt->truth.empty()) {
+        const auto files = eval::sim_truth_files(opt->truth);
+        guard.input("--truth", files.truth).input("--truth", files.footfalls).input("--truth", files.meta);
+      }
+      guard.output("--per-stride", opt->per_stride).check();
+    }
     const auto track = eval::read_track_csv(opt->track);
     std::string out;
     if (opt->loop) {

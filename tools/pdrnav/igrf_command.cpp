@@ -62,11 +62,11 @@ std::string json(const IgrfOptions& o, double year, const std::string& coeffs, c
 void add_igrf_command(CLI::App& app) {
   auto opt = std::make_shared<IgrfOptions>();
   auto* cmd = app.add_subcommand("igrf", "IGRF-14 geomagnetic main field at a WGS84 point and date");
-  cmd->add_option("--lat", opt->lat_deg, "Geodetic latitude (deg, WGS84)")->required()->check(CLI::Range(-90.0, 90.0));
-  cmd->add_option("--lon", opt->lon_deg, "Longitude (deg, east positive)")->required()->check(CLI::Range(-360.0, 360.0));
-  cmd->add_option("--alt-km", opt->alt_km, "Height above the WGS84 ellipsoid (km)")->capture_default_str();
+  cmd->add_option("--lat", opt->lat_deg, "Geodetic latitude (deg, WGS84)")->required()->check(finite_number())->check(CLI::Range(-90.0, 90.0));
+  cmd->add_option("--lon", opt->lon_deg, "Longitude (deg, east positive)")->required()->check(finite_number())->check(CLI::Range(-360.0, 360.0));
+  cmd->add_option("--alt-km", opt->alt_km, "Height above the WGS84 ellipsoid (km)")->capture_default_str()->check(finite_number());
   auto* when = cmd->add_option_group("date", "When (exactly one)");
-  when->add_option("--year", opt->year, "Decimal year, e.g. 2025.62 (1900-2030)");
+  when->add_option("--year", opt->year, "Decimal year, e.g. 2025.62 (1900-2030)")->check(finite_number());
   when->add_option("--date", opt->date, "Calendar date YYYY-MM-DD (00:00 UTC)");
   when->require_option(1);
   cmd->add_option("--coeffs", opt->coeffs,

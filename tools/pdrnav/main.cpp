@@ -1,5 +1,7 @@
 // pdrnav command-line entry point.
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 
 #include "commands.hpp"
@@ -24,6 +26,13 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::fflush(stdout);
     std::fprintf(stderr, "pdrnav: error: %s\n", e.what());
+    return 1;
+  }
+  // A summary or a track that never reached its reader (a full disk, a closed pipe, a file
+  // on /dev/full) is a failed command, not a success.
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr, "pdrnav: error: writing standard output failed: %s\n",
+                 errno ? std::strerror(errno) : "I/O error");
     return 1;
   }
   return 0;

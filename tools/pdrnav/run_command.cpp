@@ -14,7 +14,7 @@ namespace {
 
 struct RunOptions {
   std::string config, input, sensor, output, context, site, aid_log;
-  bool json = false, skip_bad_rows = false, no_progress = false, verbose = false;
+  bool json = false, skip_bad_rows = false, no_progress = false, verbose = false, durable = false;
 };
 
 void print_summary(std::FILE* out, const RunRequest& req, const RunSummary& s) {
@@ -69,6 +69,9 @@ void print_json(std::FILE* out, const RunRequest& req, const RunSummary& s) {
       .field("gaps", t.gaps)
       .field("longest_gap_s", t.longest_gap_s)
       .field("time_reversals", t.time_reversals)
+      .field("clock_jumps", t.clock_jumps)
+      .field("stray_rows", t.stray_rows)
+      .field("time_shift_s", t.time_shift_s)
       .end_object();
   w.key("aids").begin_array();
   for (const auto& a : s.aids) w.value(a);
@@ -82,6 +85,9 @@ void print_json(std::FILE* out, const RunRequest& req, const RunSummary& s) {
         .field("spoke", a.spoke)
         .field("disturbed", a.disturbed)
         .field("last_status", a.last_status)
+        .field("refused", a.refused)
+        .field("first_refusal", a.first_refusal)
+        .field("disabled", a.disabled)
         .end_object();
   w.end_array();
   w.key("warnings").begin_array();
@@ -99,17 +105,22 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--config", opt->config, "Deployment configuration (YAML), e.g. config/pdr-only.yaml")->required()->check(CLI::ExistingFile);
   cmd->add_option("--input", opt->input, "IMU log: canonical CSV or a sensor's own CSV, optionally .gz")->required();
   cmd->add_option("--sensor", opt->sensor, "Sensor profile name (config/sensors/NAME.yaml) or path; overrides input.sensor");
-  cmd->add_option("--output", opt->output, "Track CSV to write, one row per footfall ('-' = stdout)")->required();
+  cmd->add_option("--output", opt->output, "Track CSV to write, one row per footfall ('-' = stdout); overwritten if it exists. Refused if it is the "
+                  "same file as the input, the config or the aid log")->required();
   cmd->add_option("--context", opt->context,
                   "Context timeline for a replay: TIME:CONTEXT,... in s from the first sample, e.g. 0:outdoor,600:indoor");
   cmd->add_option("--aid-log", opt->aid_log,
-                  "CSV of what every heading aid said at every footfall (heading, sigma, flags, status, values)");
+                  "CSV of what every heading aid said at every footfall (heading, sigma, flags, status, values); "
+                  "overwritten if it exists");
   cmd->add_option("--site", opt->site,
                   "Where and when, for IGRF-14 declination and field: LAT,LON,ALT_M,DATE (deg, deg, m, YYYY-MM-DD); "
                   "overrides the config's site");
   cmd->add_flag("--json", opt->json, "Print the summary as one JSON object");
   cmd->add_flag("--skip-bad-rows", opt->skip_bad_rows, "Skip malformed rows with a counted warning instead of stopping");
   cmd->add_flag("--no-progress", opt->no_progress, "Never draw the progress bar");
+  cmd->add_flag("--durable", opt->durable,
+                "fsync the track (and the aid log) after every footfall, so a power cut loses at most the footfall in "
+                "progress (rows are always flushed to the OS at every footfall)");
   cmd->add_flag("--verbose,-v", opt->verbose, "Also print the aids' info lines (e.g. each background calibration) on stderr");
   cmd->callback([opt]() {
     RunRequest req;
@@ -129,6 +140,7 @@ void add_run_command(CLI::App& app) {
     req.aid_log = opt->aid_log;
     req.context_timeline = opt->context;
     req.verbose = opt->verbose;
+    req.durable = opt->durable;
     ProgressBar bar("pdrnav run", !opt->no_progress);
     req.progress = [&bar](double f) { bar.update(f); };
     const RunSummary s = run_pipeline(req);

@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "pdrnav/common/json_writer.hpp"
+#include "pdrnav/io/output_guard.hpp"
 #include "pdrnav/sim/scenario.hpp"
 #include "pdrnav/sim/simulation_writer.hpp"
 #include "pdrnav/sim/walk_simulator.hpp"
@@ -26,14 +27,20 @@ void add_simulate_command(CLI::App& app) {
   auto opt = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand("simulate", "Simulate a foot-mounted IMU walk with exact ground truth");
   cmd->add_option("--scenario", opt->scenario, "Scenario YAML (config/scenarios/*.yaml)")->required();
-  cmd->add_option("--output", opt->output, "Directory for imu.csv, truth.csv, footfalls.csv, meta.json")->required();
+  cmd->add_option("--output", opt->output, "Directory for imu.csv, truth.csv, footfalls.csv, meta.json (created; files in it are overwritten)")->required();
   auto* seed = cmd->add_option("--seed", opt->seed, "Seed of the sensor errors and noise (default: the scenario's)");
   auto* rate = cmd->add_option("--rate", opt->rate, "Sample rate, Hz (default: the scenario's, 200)")
+                   ->check(finite_number())
                    ->check(CLI::Range(60.0, 1000.0));
   cmd->add_flag("--ideal", opt->ideal, "Switch every sensor error off (the exact IMU and field)");
   cmd->add_option("--igrf-coeffs", opt->igrf, "IGRF coefficient table (default: the shipped one)");
   cmd->add_flag("--json", opt->json, "Print one JSON object instead of a summary line");
   cmd->callback([opt, seed, rate]() {
+    OutputGuard guard;
+    guard.input("--scenario", opt->scenario).input("--igrf-coeffs", opt->igrf);
+    for (const char* f : {"imu.csv", "truth.csv", "footfalls.csv", "meta.json"})
+      guard.output("--output", opt->output + "/" + f);
+    guard.check();
     sim::SimulationOptions o;
     if (seed->count()) o.seed = opt->seed;
     if (rate->count()) o.rate_hz = opt->rate;

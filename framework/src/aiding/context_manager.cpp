@@ -1,6 +1,7 @@
 #include "pdrnav/aiding/context_manager.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <charconv>
 #include <stdexcept>
 
@@ -21,8 +22,9 @@ std::vector<ContextCommand> parse_context_timeline(const std::string& text) {
       throw std::invalid_argument("context timeline item '" + item + "' is not TIME:CONTEXT");
     double t = 0;
     const auto r = std::from_chars(item.data(), item.data() + colon, t);
-    if (r.ec != std::errc() || r.ptr != item.data() + colon || t < 0)
-      throw std::invalid_argument("context timeline item '" + item + "': bad time");
+    // from_chars reads "nan" and "inf": a time must be a finite number of seconds.
+    if (r.ec != std::errc() || r.ptr != item.data() + colon || !std::isfinite(t) || t < 0)
+      throw std::invalid_argument("context timeline item '" + item + "': bad time (seconds from the first sample, >= 0)");
     if (!out.empty() && t < out.back().t)
       throw std::invalid_argument("context timeline item '" + item + "': times must not decrease");
     out.push_back({t, item.substr(colon + 1)});

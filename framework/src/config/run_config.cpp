@@ -27,6 +27,8 @@ void read_timing(const ConfigNode& n, TimingParameters& p) {
   p.max_gap_s = n.number("max_gap_s", p.max_gap_s, 1e-4, 10.0);
   p.max_step_s = n.number("max_step_s", p.max_step_s, 1e-4, 10.0);
   p.min_dt_fraction = n.number("min_dt_fraction", p.min_dt_fraction, 0.0, 1.0);
+  p.clock_jump_s = n.number("clock_jump_s", p.clock_jump_s, 0.05, 1e6);
+  p.min_rate_hz = n.number("min_rate_hz", p.min_rate_hz, 1.0, 1e5);
   if (p.max_step_s < p.max_gap_s) n.fail("max_step_s", "must not be smaller than max_gap_s");
   n.reject_unknown_keys();
 }

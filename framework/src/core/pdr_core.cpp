@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "pdrnav/sdk/angles.hpp"
@@ -74,17 +75,37 @@ void PdrCore::start(const AlignmentResult& a) {
   prev_accel_ = a.q_nb.conjugate() * Eigen::Vector3d(0.0, 0.0, a.gravity_mps2);
 }
 
-bool PdrCore::push(const ImuSample& sample) {
+bool PdrCore::push(const ImuSample& raw) {
   ++stats_.samples_in;
+  ImuSample sample = raw;  // on the navigation clock (timestamp_guard.hpp: clock jumps)
   const double dt = clock_.step(sample);
   if (dt < 0) return false;
   if (aligned_) return navigate(sample, dt);
+  check_rate();
   if (!alignment_.push(sample, dt)) return false;
   const AlignmentResult& a = alignment_.result();
   start(a);
   bool closed = false;
   for (const auto& p : a.pending) closed |= navigate(p.sample, p.dt);
   return closed;
+}
+
+void PdrCore::check_rate() {
+  // From the log's own intervals: the clock clamps steps longer than a gap, so at 10 Hz the
+  // integration steps would say 20 Hz.
+  if (rate_checked_ || clock_.last_log_step() <= 0) return;
+  first_log_steps_.push_back(clock_.last_log_step());
+  if (first_log_steps_.size() < 9) return;
+  rate_checked_ = true;
+  std::nth_element(first_log_steps_.begin(), first_log_steps_.begin() + 4, first_log_steps_.end());
+  const double rate = 1.0 / first_log_steps_[4];
+  if (rate >= params_.timing.min_rate_hz) return;
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "sample rate %.1f Hz is too low for zero-velocity navigation (at least %.0f Hz: a stance must hold "
+                "enough samples to be detected and used)",
+                rate, params_.timing.min_rate_hz);
+  throw SampleTimeError(buf);
 }
 
 bool PdrCore::navigate(const ImuSample& sample, double dt) {

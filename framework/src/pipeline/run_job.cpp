@@ -11,6 +11,7 @@
 #include "pdrnav/aiding/heading_fusion.hpp"
 #include "pdrnav/common/error.hpp"
 #include "pdrnav/io/aid_log_writer.hpp"
+#include "pdrnav/io/output_guard.hpp"
 #include "pdrnav/io/track_csv_writer.hpp"
 #include "pdrnav/sdk/plugin_abi.h"
 #include "pdrnav/track/track_builder.hpp"
@@ -56,7 +57,7 @@ std::unique_ptr<HeadingFusion> make_heading_fusion(const RunRequest& request, Ru
   }
   for (const auto& a : aids) {
     summary.aids.push_back(a->instance_name());
-    summary.aid_summaries.push_back({a->instance_name(), 0, 0, 0, ""});
+    summary.aid_summaries.push_back({a->instance_name(), 0, 0, 0, "", 0, "", ""});
   }
   ContextManager contexts(c.contexts);
   auto fusion = std::make_unique<HeadingFusion>(std::move(aids), std::move(contexts));
@@ -79,6 +80,15 @@ std::vector<std::string> run_warnings(const RunRequest& req, const RunSummary& s
                   static_cast<unsigned long long>(t.time_reversals));
     w.push_back(buf);
   }
+  if (t.clock_jumps) {
+    std::snprintf(buf, sizeof buf,
+                  "the log's clock jumped back %.3f s at log time %.3f s (t = %.3f s): a new segment, the track "
+                  "goes on; times after it are shifted by +%.3f s%s",
+                  t.first_jump.jump_s, t.first_jump.log_t, t.first_jump.at_t, t.time_shift_s,
+                  t.clock_jumps > 1 ? (" (" + u(t.clock_jumps) + " jumps in all)").c_str() : "");
+    w.push_back(buf);
+  }
+  if (t.stray_rows) w.push_back(u(t.stray_rows) + " stray rows off the log's clock (integrated at the nominal step)");
   if (s.pdr.saturated_samples) w.push_back(u(s.pdr.saturated_samples) + " samples with the gyro at its range limit");
   if (s.found_no_stance()) {
     std::snprintf(buf, sizeof buf,
@@ -96,6 +106,13 @@ std::vector<std::string> run_warnings(const RunRequest& req, const RunSummary& s
   if (s.pdr.slow_motions)
     w.push_back(u(s.pdr.slow_motions) + " stances ended by a slow motion of the foot (not still: raised or slid)");
   if (s.samples_not_passed) w.push_back(u(s.samples_not_passed) + " samples of over-long strides not passed to the aids");
+  for (const AidSummary& a : s.aid_summaries) {
+    if (!a.disabled.empty())
+      w.push_back("heading aid '" + a.instance + "': disabled: " + a.disabled + "; the run went on without it");
+    if (a.refused)
+      w.push_back("heading aid '" + a.instance + "': " + u(a.refused) + " outputs refused as implausible (taken as none); first: " +
+                  a.first_refusal);
+  }
   return w;
 }
 
@@ -109,6 +126,13 @@ PdrParameters effective_pdr_parameters(const RunConfig& config, const SensorProf
 
 RunSummary run_pipeline(const RunRequest& request) {
   const auto t0 = std::chrono::steady_clock::now();
+  // Before anything is opened for writing: an output must never replace an input.
+  OutputGuard()
+      .input("--input", request.input)
+      .input("--config", request.config.source)
+      .output("--output", request.output)
+      .output("--aid-log", request.aid_log)
+      .check();
   RunSummary summary;
   ImuLogReaderOptions options;
   options.skip_bad_rows = request.config.skip_bad_rows;
@@ -119,10 +143,10 @@ RunSummary run_pipeline(const RunRequest& request) {
   if (!request.context_timeline.empty()) timeline = parse_context_timeline(request.context_timeline);
   TrackBuilder track;
   std::unique_ptr<TrackCsvWriter> writer;
-  if (!request.output.empty()) writer = std::make_unique<TrackCsvWriter>(request.output);
+  if (!request.output.empty()) writer = std::make_unique<TrackCsvWriter>(request.output, request.durable);
   std::unique_ptr<AidLogWriter> aid_log;
   // Asked for, it is written even without aids (then the header alone says there were none).
-  if (!request.aid_log.empty()) aid_log = std::make_unique<AidLogWriter>(request.aid_log);
+  if (!request.aid_log.empty()) aid_log = std::make_unique<AidLogWriter>(request.aid_log, request.durable);
 
   if (fusion) core.record_stride_samples(true, kMaxStrideSamples);
   auto emit = [&](const Footfall& f) {
@@ -140,6 +164,8 @@ RunSummary run_pipeline(const RunRequest& request) {
         a.spoke += o.kind != HeadingOutput::Kind::none;
         a.disturbed += (o.flags & PDRNAV_FLAG_DISTURBED) != 0;
         if (!o.status.empty()) a.last_status = o.status;
+        if (!o.refused.empty() && a.refused++ == 0) a.first_refusal = o.refused;
+        if (a.disabled.empty()) a.disabled = fusion->aids()[i]->disabled_reason();
         if (aid_log)
           aid_log->write(f.t, f.index, a.instance, std::find(active.begin(), active.end(), a.instance) != active.end(), o);
       }
@@ -160,7 +186,13 @@ RunSummary run_pipeline(const RunRequest& request) {
     }
     last_t = s.t;
     ++n;
-    if (core.push(s)) emit(core.footfall());
+    bool closed = false;
+    try {
+      closed = core.push(s);
+    } catch (const SampleTimeError& e) {
+      throw InputError(request.input, reader.line(), e.what());
+    }
+    if (closed) emit(core.footfall());
     if (request.progress && (n & 0xFFFF) == 0) request.progress(static_cast<double>(reader.bytes_consumed()) / total);
   }
   if (core.finish()) emit(core.footfall());
@@ -175,7 +207,7 @@ RunSummary run_pipeline(const RunRequest& request) {
   summary.samples_not_passed = core.samples_not_recorded();
   summary.footfalls = summary.pdr.footfalls;
   summary.distance_m = track.distance_m();
-  summary.duration_s = last_t - first_t;
+  summary.duration_s = last_t - first_t + summary.pdr.timing.time_shift_s;  // across clock jumps
   summary.final_position = track.last().position;
   summary.final_heading_deg = track.last().heading_rad * 180.0 / std::numbers::pi;
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -43,7 +43,8 @@ class PdrCore {
  public:
   explicit PdrCore(const PdrParameters& params = {});
 
-  // Feeds one sample. Returns true when it completed a footfall (see footfall()).
+  // Feeds one sample. Returns true when it completed a footfall (see footfall()). Throws
+  // SampleTimeError (timestamp_guard.hpp) on timestamps it cannot navigate on.
   bool push(const ImuSample& sample);
   // End of input: processes the samples still inside the detector window. Returns true when
   // that closed a last stance (see footfall()).
@@ -78,6 +79,8 @@ class PdrCore {
     double dt = 0.0;
   };
   void start(const AlignmentResult& a);
+  // Throws SampleTimeError once the log's first intervals show a rate below timing.min_rate_hz.
+  void check_rate();
   // One sample after the alignment: detector window, then the window's centre is navigated.
   bool navigate(const ImuSample& sample, double dt);
   bool process(const Pending& p, bool still);
@@ -100,6 +103,8 @@ class PdrCore {
   TimestampGuard clock_;
   InitialAlignment alignment_;
   bool aligned_ = false;
+  bool rate_checked_ = false;
+  std::vector<double> first_log_steps_;  // the log's first intervals, for check_rate()
   Eigen::Vector3d rest_position_correction_ = Eigen::Vector3d::Zero();  // since the last footfall
   double rest_heading_correction_ = 0.0;
   std::optional<ZeroVelocityDetector> detector_;

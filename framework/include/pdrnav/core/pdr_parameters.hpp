@@ -18,6 +18,12 @@ struct TimingParameters {
   double max_gap_s = 0.02;             // larger forward steps are counted as gaps
   double max_step_s = 0.05;            // longest step ever integrated at once (after a gap)
   double min_dt_fraction = 0.5;        // a repeated timestamp advances by this x nominal dt
+  // A step back this long is a clock jump (a new segment), not a late row: out-of-order rows
+  // are late by a few samples, a restarted or stepped clock by seconds.
+  double clock_jump_s = 1.0;
+  // Below this rate a stance (0.1-0.2 s at a brisk walk) holds too few samples for the
+  // detector's window and the stance update: the track would be silently wrong.
+  double min_rate_hz = 40.0;
 };
 
 struct DetectorParameters {
