@@ -373,6 +373,21 @@ TEST_F(IsolationCli, AHugeVarianceIsRefusedCountedAndWarned) {
   EXPECT_HAS(r.out, "variance 1e+300 rad^2 (sigma 5.72958e+151 deg) above the plausible 180 deg");
 }
 
+// A broken contract (a NaN heading) is an error of that instance, not of the run: it is taken
+// out, in-process or isolated, and the track goes on to the end (before: exit 1 mid-walk).
+TEST_F(IsolationCli, AnInstanceThatBreaksTheContractIsDisabledAndTheRunGoesOn) {
+  const std::size_t expected = baseline_lines();
+  for (const char* isolation : {"in-process", "process"}) {
+    const std::string instances = "    wild:\n      library: " + kFixtures + "/pdrnav_fixture_misbehaving.so\n      isolation: " +
+                                  isolation + "\n      params: {mode: nan}\n";
+    const CliResult r = run(instances, (dir_ / "track.csv").string());
+    EXPECT_EQ(r.status, 0) << isolation << ": " << r.err;
+    EXPECT_EQ(file_lines("track.csv").size(), expected) << isolation;
+    EXPECT_HAS(r.out, "warning    heading aid 'wild': disabled: (fixture-misbehaving) on_footfall returned a non-finite "
+                      "heading (nan) at footfall 0");
+  }
+}
+
 TEST_F(IsolationCli, AKilledRunKeepsEveryFinishedFootfall) {
   // In-process on purpose: the plugin kills pdrnav itself at footfall 40, mid-footfall.
   for (const char* durable : {"", "--durable"}) {

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
+#include "pdrnav/aiding/plugin_error.hpp"
 #include "pdrnav/sdk/angles.hpp"
 
 namespace pdrnav {
@@ -14,25 +16,40 @@ using angles::wrap_two_pi;
 }  // namespace
 
 HeadingFusion::HeadingFusion(std::vector<std::unique_ptr<HeadingAid>> aids, ContextManager contexts)
-    : aids_(std::move(aids)), contexts_(std::move(contexts)), outputs_(aids_.size()) {
+    : aids_(std::move(aids)), contexts_(std::move(contexts)), outputs_(aids_.size()), broke_(aids_.size()) {
   // Names without an instance belong to optional instances that failed to load (the loader
   // warned); the config layer has already checked that every name is defined.
   fused_.context = contexts_.current();
-  for (const auto& aid : aids_) aid->set_active(false);
+  for (std::size_t i = 0; i < aids_.size(); ++i) guarded(i, 0.0, [&] { aids_[i]->set_active(false); });
   activate_current(0.0, 0.0);
 }
 
-HeadingAid* HeadingFusion::find(const std::string& instance) const {
-  for (const auto& a : aids_)
-    if (a->instance_name() == instance) return a.get();
-  return nullptr;
+template <class Call>
+void HeadingFusion::guarded(std::size_t i, double t, Call&& call) {
+  if (!broke_[i].empty()) return;
+  try {
+    call();
+  } catch (const PluginError& e) {
+    char at[64];
+    std::snprintf(at, sizeof at, " (at t = %.3f s)", t);
+    broke_[i] = e.message() + at;  // the instance is named by whoever reports it
+    outputs_[i] = HeadingOutput{};
+    outputs_[i].status = "disabled: " + broke_[i];
+  }
+}
+
+std::string HeadingFusion::disabled_reason(std::size_t i) const {
+  return !broke_[i].empty() ? broke_[i] : aids_[i]->disabled_reason();
 }
 
 void HeadingFusion::activate_current(double fused_heading, double variance) {
   for (const auto& name : contexts_.active_instances()) {
-    if (HeadingAid* a = find(name)) {
-      a->seed(fused_heading, variance);
-      a->set_active(true);
+    for (std::size_t i = 0; i < aids_.size(); ++i) {
+      if (aids_[i]->instance_name() != name) continue;
+      guarded(i, last_t_, [&] {
+        aids_[i]->seed(fused_heading, variance);
+        aids_[i]->set_active(true);
+      });
     }
   }
 }
@@ -46,15 +63,18 @@ const FusedHeading& HeadingFusion::on_footfall(const Footfall& f, std::span<cons
   const double fused_before = wrap_two_pi(f.heading_rad + fused_.correction_rad);
   const double variance_before = correction_variance_ + std::max(0.0, f.heading_variance - pdr_variance_at_correction_);
 
+  last_t_ = f.t;
   fused_.switched = contexts_.update(f.t);
   if (fused_.switched) {
-    for (const auto& aid : aids_) aid->set_active(false);
+    for (std::size_t i = 0; i < aids_.size(); ++i) guarded(i, f.t, [&] { aids_[i]->set_active(false); });
     activate_current(fused_before, variance_before);
     fused_.context = contexts_.current();
   }
 
+  // A disabled aid keeps the output it was disabled with: none, "disabled: why".
   for (std::size_t i = 0; i < aids_.size(); ++i)
-    outputs_[i] = aids_[i]->on_footfall(f, samples, fused_before, variance_before, fused_.absolute);
+    guarded(i, f.t,
+            [&] { outputs_[i] = aids_[i]->on_footfall(f, samples, fused_before, variance_before, fused_.absolute); });
 
   bool applied = false;
   for (const auto& name : contexts_.active_instances()) {

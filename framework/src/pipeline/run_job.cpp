@@ -165,7 +165,7 @@ RunSummary run_pipeline(const RunRequest& request) {
         a.disturbed += (o.flags & PDRNAV_FLAG_DISTURBED) != 0;
         if (!o.status.empty()) a.last_status = o.status;
         if (!o.refused.empty() && a.refused++ == 0) a.first_refusal = o.refused;
-        if (a.disabled.empty()) a.disabled = fusion->aids()[i]->disabled_reason();
+        if (a.disabled.empty()) a.disabled = fusion->disabled_reason(i);
         if (aid_log)
           aid_log->write(f.t, f.index, a.instance, std::find(active.begin(), active.end(), a.instance) != active.end(), o);
       }

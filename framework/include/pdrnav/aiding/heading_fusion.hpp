@@ -7,6 +7,11 @@
 // correction = heading - PDR heading; heading correction: as given) and held while none
 // does. At a context switch the newly active instances are seeded with the current fused
 // heading and its variance, so the track has no jump.
+//
+// An instance that breaks the ABI contract (PluginError: a non-finite heading, a call that
+// returns PDRNAV_ERROR, ...) is taken out of the run, like an isolated one that crashed: it
+// says nothing from then on, disabled_reason() says why, and the others and the PDR heading
+// go on. A locator must not lose its track to one bad aid.
 #include <memory>
 #include <span>
 #include <string>
@@ -38,15 +43,22 @@ class HeadingFusion {
 
   const FusedHeading& on_footfall(const Footfall& f, std::span<const NavigatedSample> samples);
   const FusedHeading& current() const { return fused_; }
+  // Why aid i was taken out of the run ("" while it is in): its own reason (an isolated
+  // instance that crashed or hung) or the contract it broke here.
+  std::string disabled_reason(std::size_t i) const;
 
  private:
-  HeadingAid* find(const std::string& instance) const;
   void activate_current(double fused_heading, double variance);
+  // Runs one call into aid i; a PluginError disables the aid instead of ending the run.
+  template <class Call>
+  void guarded(std::size_t i, double t, Call&& call);
 
   std::vector<std::unique_ptr<HeadingAid>> aids_;
   ContextManager contexts_;
   std::vector<HeadingOutput> outputs_;
+  std::vector<std::string> broke_;           // per aid: the contract it broke, "" if none
   FusedHeading fused_;
+  double last_t_ = 0.0;                      // time of the last footfall (for messages)
   double correction_variance_ = 0.0;         // heading variance when the correction was set
   double pdr_variance_at_correction_ = 0.0;  // the PDR heading variance at that moment
 };
