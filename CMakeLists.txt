@@ -18,6 +18,8 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(PDRNAV_BUILD_TESTS "Build the test suite" ON)
 option(PDRNAV_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# libFuzzer harnesses (tests/fuzz); clang only, see the `fuzz` preset and tools/fuzz.sh.
+option(PDRNAV_BUILD_FUZZERS "Build the libFuzzer targets" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -55,4 +57,8 @@ install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pdrnav/config)
 if(PDRNAV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(PDRNAV_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -1,18 +1,25 @@
 #!/usr/bin/env bash
 # One-stop set-up for a fresh Debian 12 machine (run as root; only Debian's archive needed):
 #   bash tools/setup.sh demo   install what is missing, build (Release), run a bundled real walk
-#   bash tools/setup.sh test   install what is missing, build (Release), run the whole test suite
+#   bash tools/setup.sh test   install what is missing, build (Release), run the whole test suite,
+#                              then again under ASan + UBSan (preset asan), then a 30 s run of
+#                              every fuzz target (tools/fuzz.sh; preset fuzz, clang-14)
 # Safe to re-run: packages already installed are skipped and the build is incremental.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 mode=${1:-demo}
-case "$mode" in demo|test|build) ;; *) echo "usage: bash tools/setup.sh demo|test|build" >&2; exit 2 ;; esac
+usage="usage: bash tools/setup.sh demo|test|build   (see the comment at the top of tools/setup.sh)"
+case "$mode" in demo|test|build) ;; -h|--help) echo "$usage"; sed -n '2,7p' "$0"; exit 0 ;; *) echo "$usage" >&2; exit 2 ;; esac
 
 # Debian 12 packages (see docs/dependencies.md for what each is for).
 packages=(cmake g++ make pkg-config libeigen3-dev libceres-dev libfastrtps-dev libfastcdr-dev
   fastddsgen fastdds-tools default-jre-headless libyaml-cpp-dev libgeographiclib-dev libcli11-dev
   libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev)
+# The fuzz targets (test mode only): clang-14 and its compiler-rt, which holds the libFuzzer,
+# ASan and UBSan runtimes that -fsanitize=fuzzer,address,undefined links (only a Recommends
+# of clang-14, so --no-install-recommends would leave it out). The asan preset uses g++.
+if [ "$mode" = test ]; then packages+=(clang-14 libclang-rt-14-dev); fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -43,5 +50,14 @@ case "$mode" in
     ;;
   test)
     ctest --preset release -j "$jobs"
+    # The same suite under ASan (with LeakSanitizer) and UBSan; any report fails its test
+    # (the asan test preset sets ASAN_OPTIONS/UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1).
+    start=$(date +%s)
+    cmake --preset asan
+    cmake --build --preset asan -j "$jobs"
+    ctest --preset asan -j "$jobs"
+    echo "setup: asan build and suite: $(( $(date +%s) - start )) s"
+    # Short fuzz runs: the harnesses build and the seeds still pass; tools/fuzz.sh 3600 is the long run.
+    bash tools/fuzz.sh --jobs "$jobs" 30
     ;;
 esac

@@ -25,6 +25,9 @@ pdrnav_add_plugin(pdrnav_fixture_hostile fixtures/hostile_plugin.c OUTPUT_DIRECT
 # POSIX for write() and raise(); still C99.
 set_target_properties(pdrnav_fixture_hostile PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_definitions(pdrnav_fixture_hostile PRIVATE _POSIX_C_SOURCE=200809L)
+# Its faults are the test: under the asan preset, UBSan's null check would report the store
+# through NULL instead of letting it fault.
+target_compile_options(pdrnav_fixture_hostile PRIVATE -fno-sanitize=all)
 list(APPEND PDRNAV_ABI_FIXTURES pdrnav_fixture_hostile)
 
 # The ABI tests depend on these.

@@ -182,6 +182,9 @@ IsolatedHeadingAid::IsolatedHeadingAid(std::string instance_name, Factory make, 
     // The child dies with the host (a killed host leaves no plugin running).
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != host) ::_exit(0);
+    // A fault in the plugin kills the child with its own signal, so the host can name it; a
+    // handler inherited from the host (a sanitizer's) would turn it into a plain exit.
+    for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL}) ::signal(sig, SIG_DFL);
     // Plugin printf goes to stderr: it can never land in a track written to stdout.
     ::dup2(STDERR_FILENO, STDOUT_FILENO);
     if (fds[1] != kChildFd) {

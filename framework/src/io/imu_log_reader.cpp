@@ -255,7 +255,8 @@ struct ImuLogReader::Impl {
   bool read_line(const char*& s, const char*& e, bool& terminated) {
     for (;;) {
       const char* b = buf.data() + pos;
-      if (const void* nl = std::memchr(b, '\n', end - pos)) {
+      // An empty buffer's data() may be null, which memchr must never see (even for 0 bytes).
+      if (const void* nl = pos < end ? std::memchr(b, '\n', end - pos) : nullptr) {
         s = b;
         e = static_cast<const char*>(nl);
         pos = static_cast<std::size_t>(e - buf.data()) + 1;
