@@ -18,9 +18,12 @@
 #include <string>
 #include <string_view>
 #include <typeinfo>
+#include <initializer_list>
+#include <vector>
 
 #include "pdrnav/aiding/plugin_error.hpp"
 #include "pdrnav/common/error.hpp"
+#include "pdrnav/io/sensor_profile.hpp"
 
 namespace pdrnav_fuzz {
 
@@ -54,6 +57,14 @@ inline const std::string& scratch_dir() {
 }
 
 // Writes the bytes to scratch_dir()/name (replacing it) and returns the path.
+// The shipped sensor profiles of these names (config/sensors/NAME.yaml).
+inline std::vector<pdrnav::SensorProfile> shipped_profiles(std::initializer_list<const char*> names) {
+  std::vector<pdrnav::SensorProfile> v;
+  for (const char* name : names)
+    v.push_back(pdrnav::SensorProfile::load(std::string(PDRNAV_CONFIG_DIR) + "/sensors/" + name + ".yaml"));
+  return v;
+}
+
 inline std::string write_file(const std::string& name, const void* data, std::size_t size) {
   const std::string path = scratch_dir() + "/" + name;
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);

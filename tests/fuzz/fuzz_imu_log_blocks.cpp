@@ -13,8 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace pdrnav_fuzz;
   static const std::vector<pdrnav::SensorProfile> profiles = [] {
     std::vector<pdrnav::SensorProfile> v{pdrnav::SensorProfile::canonical()};
-    for (const char* name : {"lord-3dm-gx5-25", "openshoe"})
-      v.push_back(pdrnav::SensorProfile::load(std::string(PDRNAV_CONFIG_DIR) + "/sensors/" + name + ".yaml"));
+    for (auto& p : shipped_profiles({"lord-3dm-gx5-25", "openshoe"})) v.push_back(std::move(p));
     return v;
   }();
   const std::string path = write_file("imu.csv", data, size);

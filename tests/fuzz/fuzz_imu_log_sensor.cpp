@@ -11,12 +11,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace pdrnav_fuzz;
-  static const std::vector<pdrnav::SensorProfile> profiles = [] {
-    std::vector<pdrnav::SensorProfile> v;
-    for (const char* name : {"lord-3dm-gx5-25", "xio-ngimu", "openshoe"})
-      v.push_back(pdrnav::SensorProfile::load(std::string(PDRNAV_CONFIG_DIR) + "/sensors/" + name + ".yaml"));
-    return v;
-  }();
+  static const std::vector<pdrnav::SensorProfile> profiles = shipped_profiles({"lord-3dm-gx5-25", "xio-ngimu", "openshoe"});
   const std::string path = write_file("imu.csv", data, size);
   for (const auto& profile : profiles) {
     for (const bool skip : {false, true}) {

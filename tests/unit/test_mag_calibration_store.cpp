@@ -2,6 +2,7 @@
 // a write cut off midway (the good file survives), a future version, a missing file.
 #include <gtest/gtest.h>
 
+#include "sample_calibration.hpp"
 #include "scratch_dir_test.hpp"
 
 #include <cmath>
@@ -19,19 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-StoredCalibration sample() {
-  StoredCalibration v;
-  MagnetometerCalibration& c = v.calibration;
-  c.misalignment << 0.999910279607123, 2.80811878441e-05, -0.0133952211118, 2.80811878441e-05, 0.999991210994,
-      0.00419251081848, 0.0133952211118, -0.00419251081848, 0.9999014906;
-  c.hard_iron_uT = {3.0971124393312345, -32.51756267491};
-  c.soft_iron_correction << 1.00968127094, 0.0152329939637, 0.0152329939637, 0.990641376538;
-  c.vertical_offset_uT = -1.25;
-  c.field_radius_uT = 24.1864434144;
-  c.stats = {14, 0.0287, 0.0351, 0.0339, 0.0419, 0.0714285714286, 0.0140364537717, 1.0366, 0.45068, 0.9656, 7, true};
-  v.origin = {10.015, 25.57, "walk \"one\".csv", CalibrationSite{-31.9398, 115.9665, 20.0}, true};
-  return v;
-}
+StoredCalibration sample() { return pdrnav::testing::sample_calibration(); }
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

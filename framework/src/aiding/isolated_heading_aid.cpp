@@ -294,14 +294,8 @@ bool IsolatedHeadingAid::await_reply(PluginChannel::Deadline deadline, const std
   for (;;) {
     std::uint32_t type = 0;
     const PluginChannel::Result r = channel_.receive(type, reply_, deadline);
-    if (r == PluginChannel::Result::timeout) {
-      disable("hung (no answer within " + std::to_string(timeout_.count()) + " ms; killed)", when);
-      reap(true);
-      return false;
-    }
     if (r != PluginChannel::Result::ok) {
-      channel_.close();
-      disable(reap(false), when);
+      lose_child(r, "hung (no answer within " + std::to_string(timeout_.count()) + " ms; killed)", when);
       return false;
     }
     if (type == kLog) {
@@ -323,17 +317,21 @@ bool IsolatedHeadingAid::call(std::uint32_t op, const void* data, std::size_t si
   if (!disabled_.empty()) return false;
   const auto deadline = PluginChannel::Clock::now() + timeout_;
   const PluginChannel::Result r = channel_.send(op, data, size, deadline);
-  if (r == PluginChannel::Result::timeout) {
-    disable("hung (not reading its requests within " + std::to_string(timeout_.count()) + " ms; killed)", when);
-    reap(true);
-    return false;
-  }
   if (r != PluginChannel::Result::ok) {
-    channel_.close();
-    disable(reap(false), when);
+    lose_child(r, "hung (not reading its requests within " + std::to_string(timeout_.count()) + " ms; killed)", when);
     return false;
   }
   return await_reply(deadline, when, false);
+}
+
+void IsolatedHeadingAid::lose_child(PluginChannel::Result r, const std::string& hung, const std::string& when) {
+  if (r == PluginChannel::Result::timeout) {
+    disable(hung, when);
+    reap(true);
+  } else {
+    channel_.close();
+    disable(reap(false), when);
+  }
 }
 
 std::string IsolatedHeadingAid::when_between_footfalls(const char* what) const {

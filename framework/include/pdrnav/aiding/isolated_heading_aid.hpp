@@ -66,6 +66,9 @@ class IsolatedHeadingAid final : public HeadingAid {
   void forward_log(const std::vector<std::byte>& payload) const;
   [[noreturn]] void throw_child_error(std::uint32_t type) const;
   void disable(const std::string& what, const std::string& when);
+  // A send or receive that failed: a timeout kills the child (`hung`), anything else means it
+  // is gone and is reaped; either way the instance is disabled.
+  void lose_child(PluginChannel::Result r, const std::string& hung, const std::string& when);
   // Waits for the child (killing it first, or after a short grace), "crashed (Aborted)".
   std::string reap(bool kill_first);
   std::string when_between_footfalls(const char* call) const;
