@@ -72,6 +72,20 @@ TEST(ConfigNodeIntegers, OutOfRangeIsAFileLineKeyError) {
             "c.yaml:8: a.bounded: value 11 out of range: must be >= 12");
 }
 
+// YAML allows a list or a mapping as a key; reading the keys of such a mapping let yaml-cpp's
+// TypedBadConversion escape every documented error type (a fuzz finding).
+TEST(ConfigNodeText, AKeyThatIsNotPlainTextIsAConfigError) {
+  const ConfigNode root = ConfigNode::parse("name: x\n[0, 1, 2]: Time\n", "p.yaml");
+  try {
+    root.keys();
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("p.yaml:2: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("a key must be plain text"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(root.reject_unknown_keys(), ConfigError);
+}
+
 TEST(ConfigNodeText, FileBytesInMessagesAreEscaped) {
   const ConfigNode n = ConfigNode::parse("flag: \"y\\e[31mes\"\nnum: \"1\\x07\"\n\"k\\e]0;x\": 1\n", "c.yaml");
   const std::string b = config_error([&] { n.boolean("flag", false); });

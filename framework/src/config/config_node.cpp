@@ -136,7 +136,15 @@ bool ConfigNode::has(const std::string& key) const {
 std::vector<std::string> ConfigNode::keys() const {
   std::vector<std::string> out;
   if (!node_->IsMap()) return out;
-  for (const auto& kv : *node_) out.push_back(kv.first.as<std::string>());
+  for (const auto& kv : *node_) {
+    // YAML allows a list or a mapping as a key ("? [a, b]: 1"); a config key is plain text.
+    if (!kv.first.IsScalar()) {
+      const auto m = kv.first.Mark();
+      throw ConfigError(doc_->file + ":" + std::to_string(m.line >= 0 ? m.line + 1 : 1) + ": " +
+                        printable(key_path(""), 200) + ": a key must be plain text, not a list or a mapping");
+    }
+    out.push_back(kv.first.Scalar());
+  }
   return out;
 }
 
