@@ -42,7 +42,8 @@ double TimestampGuard::step(ImuSample& s) {
       shift_ = shift_before_jump_;
       rows_since_jump_ = kStrayRows;
       const double t = log_t + shift_;
-      const double dt = std::max(t - last_t_, params_.min_dt_fraction * nominal_or(0.0));
+      // Bounded like any step: the old clock may resume after a gap too.
+      const double dt = std::clamp(t - last_t_, params_.min_dt_fraction * nominal_or(0.0), params_.max_step_s);
       s.t = last_t_ = clock_ = std::max(t, last_t_);
       stats_.time_shift_s = shift_;
       last_log_t_ = log_t;
