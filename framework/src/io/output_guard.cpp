@@ -27,7 +27,7 @@ Identity identify(const std::string& path) {
   Identity id;
   struct stat st {};
   if (path == "-") {
-    id.canonical = "-";
+    id.canonical.push_back('-');  // not = "-": GCC 12 warns falsely (-Wrestrict, PR 105329)
   } else if (::stat(path.c_str(), &st) == 0) {
     id.exists = true;
     id.dev = st.st_dev;
