@@ -84,9 +84,7 @@ std::vector<std::unique_ptr<HeadingAid>> load_heading_aids(const ConfigNode& aid
                                    ")");
       // Isolated, this runs in the child (see IsolatedHeadingAid): everything from dlopen on.
       auto make = [&](PluginLogSink sink) {
-        std::shared_ptr<const PluginLibrary> lib = registry.at(file);
-        if (library.empty() && lib->info().name != type)
-          throw PluginError(file.string() + ": declares plugin '" + lib->info().name + "', expected '" + type + "'");
+        std::shared_ptr<const PluginLibrary> lib = library.empty() ? registry.for_type(type) : registry.at(file);
         if (!library.empty() && !type.empty() && lib->info().name != type)
           throw PluginError(lib->info().path + ": declares plugin '" + lib->info().name + "', but type is '" + type +
                             "'");

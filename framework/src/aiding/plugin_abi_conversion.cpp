@@ -10,6 +10,13 @@ void copy3(double* out, const Eigen::Vector3d& v) {
   out[1] = v.y();
   out[2] = v.z();
 }
+
+void copy_wxyz(double* out, const Eigen::Quaterniond& q) {
+  out[0] = q.w();
+  out[1] = q.x();
+  out[2] = q.y();
+  out[3] = q.z();
+}
 }  // namespace
 
 pdrnav_footfall to_abi_footfall(const Footfall& f, double fused_heading, double fused_variance, bool fused_absolute) {
@@ -21,10 +28,7 @@ pdrnav_footfall to_abi_footfall(const Footfall& f, double fused_heading, double 
   o.stance_start_t = f.stance_start_t;
   copy3(o.position, f.position);
   copy3(o.velocity, f.velocity);
-  o.attitude_wxyz[0] = f.attitude.w();
-  o.attitude_wxyz[1] = f.attitude.x();
-  o.attitude_wxyz[2] = f.attitude.y();
-  o.attitude_wxyz[3] = f.attitude.z();
+  copy_wxyz(o.attitude_wxyz, f.attitude);
   copy3(o.step, f.step);
   o.heading_rad = f.heading_rad;
   o.heading_increment_rad = f.heading_increment_rad;
@@ -60,11 +64,7 @@ void to_abi_samples(std::span<const NavigatedSample> samples, std::vector<pdrnav
     copy3(o.accel, raw.accel);
     copy3(o.mag, raw.mag);
     o.has_mag = raw.has_mag ? 1 : 0;
-    const Eigen::Quaterniond& q = samples[i].attitude;
-    o.attitude_wxyz[0] = q.w();
-    o.attitude_wxyz[1] = q.x();
-    o.attitude_wxyz[2] = q.y();
-    o.attitude_wxyz[3] = q.z();
+    copy_wxyz(o.attitude_wxyz, samples[i].attitude);
     o.stance = samples[i].stance ? 1 : 0;
   }
 }
