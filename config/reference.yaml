@@ -73,6 +73,17 @@ pdr:
 #   alt_m: 1500                  # height above the ellipsoid, m (default 0)
 #   date: 2025-10-01             # YYYY-MM-DD (required)
 
+# The start point on the Earth (optional): the track's ENU origin, so every footfall also gets
+# lat_deg,lon_deg,alt_m columns (for `pdrnav export` to KML, GeoJSON, GPX). Never taken from
+# the site, which is for the magnetic model and may be kilometres away. `pdrnav run --origin
+# LAT,LON[,ALT_M]` overrides it. Commented out: no origin by default.
+#
+# origin:
+#   lat_deg: 46.5191             # WGS84 latitude of the start, deg (required in an origin)
+#   lon_deg: 6.5668              # longitude, deg east, [-180, 180] (required)
+#   alt_m: 380                   # height above the ellipsoid, m (default 0; give it above sea level
+#                                # if the exports' heights should be: the two differ by centimetres over a walk)
+
 # Heading aiding (plugins). Commented out here so this file stays a PDR-only config; see
 # config/outdoor-trail.yaml (the magnetometer module, every param in docs/magnetometer.md) and
 # config/examples/context-switch.yaml for working ones, and docs/plugin-guide.md.

@@ -6,7 +6,7 @@ add_library(pdrnav::framework ALIAS pdrnav_framework)
 target_include_directories(pdrnav_framework PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(pdrnav_framework PUBLIC Eigen3::Eigen pdrnav::sdk PRIVATE yaml-cpp ZLIB::ZLIB GeographicLib::GeographicLib ${CMAKE_DL_LIBS})
+target_link_libraries(pdrnav_framework PUBLIC Eigen3::Eigen pdrnav::sdk PRIVATE yaml-cpp ZLIB::ZLIB GeographicLib::GeographicLib tinyxml2::tinyxml2 ${CMAKE_DL_LIBS})
 target_compile_definitions(pdrnav_framework PUBLIC EIGEN_MPL2_ONLY)
 
 configure_file(include/pdrnav/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/pdrnav/version.hpp @ONLY)

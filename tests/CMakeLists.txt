@@ -39,6 +39,9 @@ pdrnav_test_binary(integration)
 if(TARGET pdrnav_integration_tests)
   target_link_libraries(pdrnav_integration_tests PRIVATE pdrnav::magnetometer)
   add_dependencies(pdrnav_integration_tests pdrnav_magnetometer_plugin)
+  # test_cli_plot.cpp parses the SVG of `pdrnav plot` (Debian libtinyxml2-dev).
+  find_package(tinyxml2 REQUIRED)
+  target_link_libraries(pdrnav_integration_tests PRIVATE tinyxml2::tinyxml2)
 endif()
 pdrnav_test_binary(abi)
 
@@ -65,4 +68,11 @@ set_tests_properties(abi.out_of_tree_example PROPERTIES TIMEOUT 120 LABELS "abi;
 
 if(PDRNAV_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+# Every command of the README's "Using it" section, as written (they call build/bin/pdrnav,
+# so only the default preset's build runs them).
+if(CMAKE_BINARY_DIR STREQUAL "${PROJECT_SOURCE_DIR}/build")
+  add_test(NAME readme.commands COMMAND bash ${PROJECT_SOURCE_DIR}/tools/readme-commands.sh)
+  set_tests_properties(readme.commands PROPERTIES TIMEOUT 600 LABELS "readme" RUN_SERIAL TRUE)
 endif()

@@ -13,13 +13,14 @@ usage="usage: bash tools/setup.sh demo|test|build   (see the comment at the top 
 case "$mode" in demo|test|build) ;; -h|--help) echo "$usage"; sed -n '2,7p' "$0"; exit 0 ;; *) echo "$usage" >&2; exit 2 ;; esac
 
 # Debian 12 packages (see docs/dependencies.md for what each is for).
-packages=(cmake g++ make pkg-config libeigen3-dev libceres-dev libfastrtps-dev libfastcdr-dev
-  fastddsgen fastdds-tools default-jre-headless libyaml-cpp-dev libgeographiclib-dev libcli11-dev
-  libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev)
+# Only what the build and the tests use; each package's reason is in docs/dependencies.md.
+packages=(cmake g++ make libeigen3-dev libceres-dev libyaml-cpp-dev libgeographiclib-dev libcli11-dev
+  libtinyxml2-dev zlib1g-dev libgtest-dev libbenchmark-dev)
 # The fuzz targets (test mode only): clang-14 and its compiler-rt, which holds the libFuzzer,
 # ASan and UBSan runtimes that -fsanitize=fuzzer,address,undefined links (only a Recommends
 # of clang-14, so --no-install-recommends would leave it out). The asan preset uses g++.
-if [ "$mode" = test ]; then packages+=(clang-14 libclang-rt-14-dev); fi
+# gdal-bin: the export tests read the KML, GeoJSON and GPX files back with GDAL's ogrinfo.
+if [ "$mode" = test ]; then packages+=(clang-14 libclang-rt-14-dev gdal-bin); fi
 
 missing=()
 for p in "${packages[@]}"; do

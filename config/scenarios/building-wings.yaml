@@ -8,7 +8,7 @@
 # Schema: see short.yaml's header and docs/simulator.md.
 name: building-wings
 seed: 1
-site: {latitude_deg: 48.1500, longitude_deg: 11.5680, altitude_m: 520, date: 2025-08-16}
+site: {lat_deg: 48.1500, lon_deg: 11.5680, alt_m: 520, date: 2025-08-16}
 start_heading_deg: 110
 # The same boot sensor on every walk: a calibration saved on one walk fits the next.
 magnetometer: {sensor_seed: 7}

@@ -4,7 +4,7 @@
 # Schema: see short.yaml's header and docs/simulator.md.
 name: building
 seed: 1
-site: {latitude_deg: -31.9505, longitude_deg: 115.8605, altitude_m: 15, date: 2025-08-16}
+site: {lat_deg: -31.9505, lon_deg: 115.8605, alt_m: 15, date: 2025-08-16}
 start_heading_deg: 35
 # The same boot sensor on every walk: a calibration saved on one walk fits the next.
 magnetometer: {sensor_seed: 7}

@@ -8,7 +8,7 @@
 # Schema: see short.yaml's header and docs/simulator.md.
 name: open-hall
 seed: 1
-site: {latitude_deg: 52.3210, longitude_deg: 9.8100, altitude_m: 60, date: 2025-08-16}
+site: {lat_deg: 52.3210, lon_deg: 9.8100, alt_m: 60, date: 2025-08-16}
 start_heading_deg: 60
 # The same boot sensor on every walk: a calibration saved on one walk fits the next.
 magnetometer: {sensor_seed: 7}

@@ -1,7 +1,7 @@
 # Scenario "short": 5 minutes around a park in Perth, for tests and quick checks.
 # Schema (every key; docs/simulator.md has the full description and units):
 #   name, seed (sensor errors and noise; --seed overrides), rate_hz (60-1000, default 200)
-#   site: {latitude_deg, longitude_deg, altitude_m, date: YYYY-MM-DD}  -> IGRF-14 field
+#   site: {lat_deg, lon_deg, alt_m, date: YYYY-MM-DD}  -> IGRF-14 field
 #   start_heading_deg: compass heading of the first step
 #   gait: {speed_mps, reference_speed_mps, stride_time_s, stance_fraction, min_stance_s,
 #          max_stance_s, clearance_m, toe_off_pitch_deg, heel_strike_pitch_deg, roll_deg,
@@ -17,7 +17,7 @@
 #   anomalies: list of {type: dipole|dipole_field|rail, name, ...}
 name: short
 seed: 1
-site: {latitude_deg: -31.9398, longitude_deg: 115.9665, altitude_m: 20, date: 2025-08-16}
+site: {lat_deg: -31.9398, lon_deg: 115.9665, alt_m: 20, date: 2025-08-16}
 start_heading_deg: 20
 gait: {start_still_s: 10, end_still_s: 5}
 segments:

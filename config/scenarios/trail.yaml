@@ -3,7 +3,7 @@
 # Schema: see short.yaml's header and docs/simulator.md.
 name: trail
 seed: 1
-site: {latitude_deg: 32.9645, longitude_deg: -116.5785, altitude_m: 1500, date: 2025-10-01}
+site: {lat_deg: 32.9645, lon_deg: -116.5785, alt_m: 1500, date: 2025-10-01}
 start_heading_deg: 340
 # The same boot sensor on every walk: a calibration saved on one walk fits the next.
 magnetometer: {sensor_seed: 7}

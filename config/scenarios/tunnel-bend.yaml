@@ -7,7 +7,7 @@
 # Schema: see short.yaml's header and docs/simulator.md.
 name: tunnel-bend
 seed: 1
-site: {latitude_deg: 59.9139, longitude_deg: 10.7522, altitude_m: 30, date: 2025-08-16}
+site: {lat_deg: 59.9139, lon_deg: 10.7522, alt_m: 30, date: 2025-08-16}
 start_heading_deg: 95
 # The same boot sensor on every walk: a calibration saved on one walk fits the next.
 magnetometer: {sensor_seed: 7}

@@ -4,7 +4,7 @@
 # Schema: see short.yaml's header and docs/simulator.md.
 name: tunnel
 seed: 1
-site: {latitude_deg: 47.3769, longitude_deg: 8.5417, altitude_m: 420, date: 2025-08-16}
+site: {lat_deg: 47.3769, lon_deg: 8.5417, alt_m: 420, date: 2025-08-16}
 start_heading_deg: 80
 # The same boot sensor on every walk: a calibration saved on one walk fits the next.
 magnetometer: {sensor_seed: 7}

@@ -5,7 +5,7 @@
 # Schema: see config/scenarios/short.yaml and docs/simulator.md.
 name: yard
 seed: 1
-site: {latitude_deg: 32.9645, longitude_deg: -116.5785, altitude_m: 1500, date: 2025-10-01}
+site: {lat_deg: 32.9645, lon_deg: -116.5785, alt_m: 1500, date: 2025-10-01}
 start_heading_deg: 20
 magnetometer: {sensor_seed: 7}
 segments:

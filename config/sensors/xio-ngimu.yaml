@@ -12,7 +12,11 @@ time_unit: s
 gyro_unit: deg/s
 accel_unit: g          # x 9.80665 m/s^2
 # Right-handed and z up: at rest the accelerometer reads +1 g in total with z about +0.83 g.
-# The sensor's x is taken as the toe direction; a yaw offset only rotates the whole track.
+# The sensor's x is not the toe here (the strides run about +19 deg from it): the track
+# estimates that mount yaw from the strides (docs/conventions.md); positions do not depend on it.
 axes: [x, y, z]
 # NGIMU gyro full scale.
 gyro_range_deg_s: 2000
+# Accelerometer full scale: the NGIMU's is +-16 g (datasheet). The older x-IMU clips at 8 g:
+# a profile for it says accel_range_g: 8. The bundled walks peak at 5.2 g, nothing clips.
+accel_range_g: 16

@@ -416,7 +416,7 @@ TEST_F(ClassifierIsolationCli, APrintingClassifierNeverReachesAStdoutTrack) {
     ASSERT_EQ(ls.size(), expected) << isolation << ":\n" << r.output;
     EXPECT_EQ(ls[0].rfind("t,x,y,z,heading_deg", 0), 0u) << ls[0];
     for (std::size_t i = 1; i < ls.size(); ++i) {
-      EXPECT_EQ(std::count(ls[i].begin(), ls[i].end(), ','), 16) << "line " << i << ": " << ls[i];
+      EXPECT_EQ(std::count(ls[i].begin(), ls[i].end(), ','), std::count(ls[0].begin(), ls[0].end(), ',')) << "line " << i << ": " << ls[i];
       EXPECT_EQ(ls[i].find("hostile"), std::string::npos) << "line " << i << ": " << ls[i];
     }
     std::ifstream e(err);

@@ -309,7 +309,7 @@ class IsolationCli : public ScratchDirTest {
     ASSERT_FALSE(ls.empty());
     EXPECT_EQ(ls[0].rfind("t,x,y,z,heading_deg", 0), 0u) << ls[0];
     for (std::size_t i = 1; i < ls.size(); ++i) {
-      EXPECT_EQ(std::count(ls[i].begin(), ls[i].end(), ','), 16) << "line " << i << ": " << ls[i];
+      EXPECT_EQ(std::count(ls[i].begin(), ls[i].end(), ','), std::count(ls[0].begin(), ls[0].end(), ',')) << "line " << i << ": " << ls[i];
       char* end = nullptr;
       std::strtod(ls[i].c_str(), &end);
       EXPECT_EQ(*end, ',') << "line " << i << ": " << ls[i];

@@ -14,12 +14,18 @@ struct CliRun {
   std::string output;   // stdout and stderr (stdout alone with a stderr_file)
 };
 
+inline CliRun run_cli_shell(const std::string& cmd);
+
 // stderr_file: "" merges stderr into output; a path takes it there instead, so that output is
 // what pdrnav wrote to stdout alone.
 inline CliRun run_cli(const std::string& args, const std::string& stderr_file = "") {
+  return run_cli_shell(std::string("'") + PDRNAV_CLI + "' " + args +
+                       (stderr_file.empty() ? std::string(" 2>&1") : " 2>'" + stderr_file + "'"));
+}
+
+// Any shell command line (pipes, a pseudo-terminal through `script`); output is its stdout.
+inline CliRun run_cli_shell(const std::string& cmd) {
   CliRun r;
-  const std::string cmd = std::string("'") + PDRNAV_CLI + "' " + args +
-                          (stderr_file.empty() ? std::string(" 2>&1") : " 2>'" + stderr_file + "'");
   FILE* pipe = ::popen(cmd.c_str(), "r");
   if (pipe == nullptr) return r;
   std::array<char, 4096> buf{};

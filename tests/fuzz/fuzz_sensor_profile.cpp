@@ -1,6 +1,7 @@
 // SensorProfile::load on arbitrary YAML. Oracles: no crash or undocumented exception; a
 // profile that loads is usable: finite unit scales, a right-handed orthonormal axes matrix,
-// a positive finite rate when there is no time column; and ImuLogReader accepts a log built
+// a positive finite rate when there is no time column or the time is a sample index, an
+// accelerometer range >= 0, a mount yaw within [-pi, pi]; and ImuLogReader accepts a log built
 // from the profile's own columns or refuses it with a documented error.
 #include <Eigen/LU>
 #include <algorithm>
@@ -54,6 +55,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   require(std::isfinite(p.gyro_range_rad_s) && p.gyro_range_rad_s >= 0, "loaded profile: gyro range");
   require(std::isfinite(p.gyro_bias_rad_s) && p.gyro_bias_rad_s >= 0, "loaded profile: gyro bias");
   require(p.time || (std::isfinite(p.rate_hz) && p.rate_hz > 0), "loaded profile: no time column and no usable rate_hz");
+  require(!p.time_is_sample_index || (p.time && std::isfinite(p.rate_hz) && p.rate_hz > 0),
+          "loaded profile: a sample-index time without a time column or a usable rate_hz");
+  require(std::isfinite(p.accel_range_mps2) && p.accel_range_mps2 >= 0, "loaded profile: accel range");
+  require(!p.mount_yaw_rad || (std::isfinite(*p.mount_yaw_rad) && std::abs(*p.mount_yaw_rad) <= 3.14159266),
+          "loaded profile: mount yaw outside [-pi, pi]");
   require(p.axes_to_flu.allFinite() && std::abs(p.axes_to_flu.determinant() - 1.0) < 1e-3 &&
               (p.axes_to_flu * p.axes_to_flu.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-3,
           "loaded profile: axes_to_flu is not a rotation");

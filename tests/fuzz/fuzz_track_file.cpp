@@ -18,6 +18,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                   std::isfinite(r.heading_deg),
               "read_track_csv: non-finite value");
       require(i == 0 || r.t > track[i - 1].t, "read_track_csv: time does not increase");
+      require(!r.geodetic || (r.lat_deg >= -90 && r.lat_deg <= 90 && r.lon_deg >= -180 && r.lon_deg <= 180 &&
+                              std::isfinite(r.alt_m)),
+              "read_track_csv: geodetic position out of range");
+      require(r.geodetic == track[0].geodetic, "read_track_csv: geodetic columns on some rows only");
     }
   });
   return 0;

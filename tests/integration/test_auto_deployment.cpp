@@ -67,8 +67,8 @@ class AutoDeployment : public pdrnav::testing::ScratchDirTest {
     const std::string s = json.substr(at);
     const auto date_at = s.find("\"date\":\"") + 8;
     char buf[128];
-    std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.1f,%s", json_number(s, "latitude_deg"), json_number(s, "longitude_deg"),
-                  json_number(s, "altitude_m"), s.substr(date_at, 10).c_str());
+    std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.1f,%s", json_number(s, "lat_deg"), json_number(s, "lon_deg"),
+                  json_number(s, "alt_m"), s.substr(date_at, 10).c_str());
     return buf;
   }
   // Runs a deployment (auto.yaml or outdoor-trail.yaml, copied here) on a simulated walk;

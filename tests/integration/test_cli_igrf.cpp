@@ -19,12 +19,12 @@ using pdrnav::testing::run_cli;
 const std::string kCoeffs = std::string(" --coeffs '") + PDRNAV_CONFIG_DIR + "/geo/igrf14coeffs.txt'";
 
 TEST(CliIgrf, PerthJson) {
-  const CliRun r = run_cli("igrf --lat -31.9398 --lon 115.9665 --alt-km 0 --date 2025-08-16 --json" + kCoeffs);
+  const CliRun r = run_cli("igrf --lat -31.9398 --lon 115.9665 --alt-m 0 --date 2025-08-16 --json" + kCoeffs);
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NEAR(json_number(r.output, "D_deg"), -1.49, 0.005) << r.output;
-  EXPECT_NEAR(json_number(r.output, "I_deg"), -65.82, 0.005) << r.output;
-  EXPECT_NEAR(json_number(r.output, "H_nT"), 23943.1, 0.05) << r.output;
-  EXPECT_NEAR(json_number(r.output, "F_nT"), 58455.2, 0.05) << r.output;
+  EXPECT_NEAR(json_number(r.output, "declination_deg"), -1.49, 0.005) << r.output;
+  EXPECT_NEAR(json_number(r.output, "inclination_deg"), -65.82, 0.005) << r.output;
+  EXPECT_NEAR(json_number(r.output, "horizontal_nT"), 23943.1, 0.05) << r.output;
+  EXPECT_NEAR(json_number(r.output, "total_nT"), 58455.2, 0.05) << r.output;
   for (const char* key : {"north_nT", "east_nT", "down_nT"}) EXPECT_TRUE(std::isfinite(json_number(r.output, key))) << key;
 }
 
@@ -50,8 +50,10 @@ TEST(CliIgrf, BadCoefficientFileNamesFileAndLine) {
 }
 
 TEST(CliIgrf, NeedsExactlyOneDate) {
-  EXPECT_NE(run_cli("igrf --lat 0 --lon 0" + kCoeffs).status, 0);
-  EXPECT_NE(run_cli("igrf --lat 0 --lon 0 --year 2020 --date 2020-01-01" + kCoeffs).status, 0);
+  // Usage errors exit 2 (runtime errors 1).
+  EXPECT_EQ(run_cli("igrf --lat 0 --lon 0" + kCoeffs).status, 2);
+  EXPECT_EQ(run_cli("igrf --lat 0 --lon 0 --year 2020 --date 2020-01-01" + kCoeffs).status, 2);
+  EXPECT_EQ(run_cli("igrf --lat 0 --lon 0 --year 2020 --alt-km 1" + kCoeffs).status, 2);
 }
 
 }  // namespace

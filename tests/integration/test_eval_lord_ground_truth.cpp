@@ -104,7 +104,8 @@ TEST_F(EvaluateCli, RotatedGroundTruthScoresZero) {
   const auto track = synthetic_track(31, 37.0, false);
   const auto r = run_cli("evaluate '" + track + "' --gcp '" + gcp_file(31) + "' --json");
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_EQ(r.output.rfind("{\"mode\":\"gcp\"", 0), 0u) << r.output;
+  EXPECT_EQ(r.output.rfind("{\"format_version\":1,\"pdrnav_version\":", 0), 0u) << r.output;
+  EXPECT_NE(r.output.find("\"command\":\"evaluate\",\"mode\":\"gcp\""), std::string::npos) << r.output;
   EXPECT_EQ(json_number(r.output, "strides"), 34);
   EXPECT_EQ(json_number(r.output, "missed"), 0);
   EXPECT_NEAR(json_number(r.output, "distance_m"), 47.855, 5e-4);
@@ -158,7 +159,8 @@ TEST_F(EvaluateCli, TableAndLoop) {
 
   const auto loop = run_cli("evaluate '" + track + "' --loop --json");
   ASSERT_EQ(loop.status, 0) << loop.output;
-  EXPECT_EQ(loop.output.rfind("{\"mode\":\"loop\"", 0), 0u) << loop.output;
+  EXPECT_EQ(loop.output.rfind("{\"format_version\":1,\"pdrnav_version\":", 0), 0u) << loop.output;
+  EXPECT_NE(loop.output.find("\"command\":\"evaluate\",\"mode\":\"loop\""), std::string::npos) << loop.output;
   // Walk 34 ends at (0.150, 0.623) on the grid, and a rotation keeps that distance.
   EXPECT_NEAR(json_number(loop.output, "end_to_start_m"), std::hypot(0.150, 0.623), 1e-9);
 }

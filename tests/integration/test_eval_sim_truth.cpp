@@ -117,7 +117,8 @@ TEST_F(EvaluateTruthCli, JsonWithAndWithoutAlignment) {
   const auto t = track(10.0);
   const auto plain = run("evaluate '" + t + "' --truth '" + sim() + "' --json");
   ASSERT_EQ(plain.status, 0) << plain.err;
-  EXPECT_EQ(plain.out.rfind("{\"mode\":\"truth\",", 0), 0u) << plain.out;
+  EXPECT_EQ(plain.out.rfind("{\"format_version\":1,\"pdrnav_version\":", 0), 0u) << plain.out;
+  EXPECT_NE(plain.out.find("\"command\":\"evaluate\",\"mode\":\"truth\","), std::string::npos) << plain.out;
   EXPECT_EQ(plain.out.back(), '\n');
   EXPECT_EQ(json_number(plain.out, "footfalls"), 55.0);
   EXPECT_EQ(json_number(plain.out, "matched"), 55.0);

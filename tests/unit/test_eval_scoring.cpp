@@ -260,7 +260,8 @@ TEST(LoopScoring, EndToStart) {
   EXPECT_NEAR(s.distance_m, distance, kTol);
   EXPECT_NEAR(s.end_to_start_m, 0.5, kTol);
   EXPECT_NEAR(s.end_to_start_pct, 100.0 * 0.5 / distance, kTol);
-  EXPECT_EQ(to_json(s).rfind("{\"mode\":\"loop\",\"footfalls\":4,", 0), 0u) << to_json(s);
+  EXPECT_EQ(to_json(s).rfind("{\"format_version\":1,\"pdrnav_version\":", 0), 0u) << to_json(s);
+  EXPECT_NE(to_json(s).find("\"command\":\"evaluate\",\"mode\":\"loop\",\"footfalls\":4,"), std::string::npos) << to_json(s);
 }
 
 TEST(LoopScoring, IgnoresHeight) {

@@ -432,7 +432,8 @@ TEST_F(EvalTruth, TableAndJson) {
   EXPECT_NE(table.find("\nindoor "), std::string::npos) << table;
 
   const auto json = to_json(s, 7u);
-  EXPECT_EQ(json.rfind("{\"mode\":\"truth\",\"footfalls\":16,", 0), 0u) << json;
+  EXPECT_EQ(json.rfind("{\"format_version\":1,\"pdrnav_version\":", 0), 0u) << json;
+  EXPECT_NE(json.find("\"command\":\"evaluate\",\"mode\":\"truth\",\"footfalls\":16,"), std::string::npos) << json;
   for (const char* key :
        {"\"matched\":16", "\"missed\":0", "\"distance_m\":16", "\"aligned\":true",
         "\"rotation_deg\":-10", "\"anchor_footfall\":4", "\"contexts\":{\"outdoor\":{\"footfalls\":10,",

@@ -77,7 +77,7 @@ segments: [{type: stop, duration_s: 1}]
 
 TEST(SimSensors, IdealMagnetometerNormEqualsIgrfTotalField) {
   const Scenario sc = Scenario::parse(R"(
-site: {latitude_deg: 47.0, longitude_deg: 8.0, altitude_m: 500, date: 2026-03-01}
+site: {lat_deg: 47.0, lon_deg: 8.0, alt_m: 500, date: 2026-03-01}
 gait: {start_still_s: 2, end_still_s: 1}
 segments:
   - {type: circle, radius_m: 3}

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "pdrnav/common/json_writer.hpp"
+#include "pdrnav/common/json_provenance.hpp"
 #include "pdrnav/io/sensor_profile_locator.hpp"
 #include "pdrnav/pipeline/run_job.hpp"
 
@@ -57,8 +57,10 @@ void add_bench_command(CLI::App& app) {
     const double core_rate = elapsed > 0 ? static_cast<double>(processed) / elapsed : 0.0;
     if (opt->json) {
       JsonWriter w;
-      w.begin_object()
-          .field("input", req.input)
+      w.begin_object();
+      write_json_provenance(w);
+      w.field("command", "bench").field("config", req.config.source);
+      w.field("input", req.input)
           .field("samples", static_cast<std::uint64_t>(samples.size()))
           .field("core_samples_per_s", core_rate)
           .field("pipeline_samples_per_s", whole.samples_per_s)

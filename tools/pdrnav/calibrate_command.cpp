@@ -16,7 +16,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "commands.hpp"
-#include "pdrnav/common/json_writer.hpp"
+#include "pdrnav/common/json_provenance.hpp"
 #include "pdrnav/io/imu_log_reader.hpp"
 #include "pdrnav/io/output_guard.hpp"
 #include "pdrnav/io/sensor_profile_locator.hpp"
@@ -67,7 +67,8 @@ std::vector<Point> collect(const CalibrateOptions& o, const SensorProfile& profi
     ++n;
     with_mag += s.has_mag;
     if (core.push(s)) take(core.footfall());
-    if ((n & 0xFFFF) == 0) bar.update(static_cast<double>(reader.bytes_consumed()) / total);
+    if ((n & 0xFFFF) == 0 && reader.bytes_total() > 0)  // a stream has no size: no bar
+      bar.update(static_cast<double>(reader.bytes_consumed()) / total);
   }
   if (core.finish()) take(core.footfall());
   bar.done();
@@ -226,8 +227,10 @@ void print_json(std::FILE* out, const CalibrateOptions& o, const Outcome& x) {
   const mag::MagnetometerCalibration& c = x.result.calibration;
   const mag::FitStatistics& s = c.stats;
   JsonWriter w;
-  w.begin_object()
-      .field("input", o.input)
+  w.begin_object();
+  write_json_provenance(w);
+  w.field("command", "calibrate").field("config", o.config);
+  w.field("input", o.input)
       .field("points", s.points)
       .field("t_start_s", x.points.front().t)
       .field("t_end_s", x.points.back().t)
@@ -260,7 +263,7 @@ void print_json(std::FILE* out, const CalibrateOptions& o, const Outcome& x) {
 void add_calibrate_command(CLI::App& app) {
   auto opt = std::make_shared<CalibrateOptions>();
   CLI::App* cmd = app.add_subcommand("calibrate", "Calibrate the magnetometer from a log's footfalls (a full turn) and write the calibration file");
-  cmd->add_option("--input", opt->input, "IMU log with magnetometer columns (canonical CSV or a sensor's own CSV, optionally .gz)")->required();
+  cmd->add_option("--input", opt->input, "IMU log with magnetometer columns (canonical CSV or a sensor's own CSV, optionally .gz; '-' = stdin)")->required();
   cmd->add_option("--sensor", opt->sensor, "Sensor profile name or path; overrides the config's input.sensor");
   cmd->add_option("--config", opt->config, "Deployment configuration (YAML) for the PDR parameters")->check(CLI::ExistingFile);
   cmd->add_option("--output", opt->output, "Calibration file to write (YAML), only if the gates accept; replaced if it exists")->required();

@@ -30,5 +30,8 @@ void add_plugins_command(CLI::App& app);
 void add_igrf_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
+void add_config_command(CLI::App& app);
+void add_plot_command(CLI::App& app);
+void add_export_command(CLI::App& app);
 
 }  // namespace pdrnav::cli

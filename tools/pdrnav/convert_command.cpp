@@ -16,22 +16,25 @@ namespace {
 struct ConvertOptions {
   std::string input, sensor, output;
   int repeat = 1;
+  bool no_progress = false;
 };
 }  // namespace
 
 void add_convert_command(CLI::App& app) {
   auto opt = std::make_shared<ConvertOptions>();
   CLI::App* cmd = app.add_subcommand("convert", "Convert an IMU log to canonical CSV (s, rad/s, m/s^2, uT, body FLU)");
-  cmd->add_option("--input", opt->input, "IMU log (.csv or .csv.gz)")->required();
+  cmd->add_option("--input", opt->input, "IMU log (.csv or .csv.gz; '-' = stdin)")->required();
   cmd->add_option("--sensor", opt->sensor, "Sensor profile name or path (default: canonical input)");
   cmd->add_option("--output", opt->output, "Canonical CSV to write (overwritten if it exists)")->required();
   cmd->add_option("--repeat", opt->repeat, "Write the log this many times back to back, times continuing")
       ->check(CLI::Range(1, 100000));
+  cmd->add_flag("--no-progress", opt->no_progress, "Never draw the progress bar");
   cmd->callback([opt]() {
+    if (opt->input == "-" && opt->repeat > 1) throw CLI::ValidationError("--repeat", "needs a file: stdin can be read only once");
     OutputGuard().input("--input", opt->input).output("--output", opt->output).check();
     const SensorProfile profile = load_sensor_profile(opt->sensor);
     std::unique_ptr<ImuCsvWriter> out;
-    ProgressBar bar("pdrnav convert");
+    ProgressBar bar("pdrnav convert", !opt->no_progress);
     double offset = 0.0, dt = 0.0;
     std::uint64_t rows = 0;
     for (int r = 0; r < opt->repeat; ++r) {

@@ -5,8 +5,9 @@
 #include <string>
 
 #include "commands.hpp"
-#include "pdrnav/common/json_writer.hpp"
+#include "pdrnav/common/json_provenance.hpp"
 #include "pdrnav/geo/igrf_model.hpp"
+#include "pdrnav/geo/site_field.hpp"
 
 namespace pdrnav::cli {
 
@@ -14,7 +15,7 @@ namespace {
 struct IgrfOptions {
   double lat_deg = 0;
   double lon_deg = 0;
-  double alt_km = 0;
+  double alt_m = 0;
   double year = 0;
   std::string date;
   std::string coeffs;
@@ -24,7 +25,7 @@ struct IgrfOptions {
 std::string table(const IgrfOptions& o, double year, const geo::MagneticField& f) {
   char buf[1024];
   std::snprintf(buf, sizeof buf,
-                "IGRF-14 at %.5f deg, %.5f deg, %.3f km (WGS84), %.4f\n"
+                "IGRF-14 at %.5f deg, %.5f deg, %.1f m (WGS84), %.4f\n"
                 "  north X        %10.1f nT\n"
                 "  east Y         %10.1f nT\n"
                 "  down Z         %10.1f nT\n"
@@ -32,29 +33,29 @@ std::string table(const IgrfOptions& o, double year, const geo::MagneticField& f
                 "  total F        %10.1f nT\n"
                 "  declination D  %10.2f deg\n"
                 "  inclination I  %10.2f deg\n",
-                o.lat_deg, o.lon_deg, o.alt_km, year, f.north_nT, f.east_nT, f.down_nT,
+                o.lat_deg, o.lon_deg, o.alt_m, year, f.north_nT, f.east_nT, f.down_nT,
                 f.horizontal_nT, f.total_nT, f.declination_deg, f.inclination_deg);
   return buf;
 }
 
+// The vocabulary of the simulator's meta.json: a site object, the decimal year, an igrf object.
 std::string json(const IgrfOptions& o, double year, const std::string& coeffs, const geo::MagneticField& f) {
   JsonWriter w;
-  w.begin_object()
-      .field("model", "IGRF-14")
-      .field("coefficients", coeffs)
-      .field("lat_deg", o.lat_deg)
-      .field("lon_deg", o.lon_deg)
-      .field("alt_km", o.alt_km)
-      .field("year", year);
+  w.begin_object();
+  write_json_provenance(w);
+  const geo::Site site{o.lat_deg, o.lon_deg, o.alt_m, o.date};
+  geo::write_site_json(w, &site);
+  w.field("decimal_year", year);
+  w.key("igrf").begin_object().field("model", "IGRF-14").field("coefficients", coeffs);
   // Below the model's accuracy (several nT), more digits are noise.
   w.key("north_nT").fixed(f.north_nT, 2);
   w.key("east_nT").fixed(f.east_nT, 2);
   w.key("down_nT").fixed(f.down_nT, 2);
-  w.key("H_nT").fixed(f.horizontal_nT, 2);
-  w.key("F_nT").fixed(f.total_nT, 2);
-  w.key("D_deg").fixed(f.declination_deg, 4);
-  w.key("I_deg").fixed(f.inclination_deg, 4);
-  w.end_object();
+  w.key("horizontal_nT").fixed(f.horizontal_nT, 2);
+  w.key("total_nT").fixed(f.total_nT, 2);
+  w.key("declination_deg").fixed(f.declination_deg, 4);
+  w.key("inclination_deg").fixed(f.inclination_deg, 4);
+  w.end_object().end_object();
   return w.str();
 }
 }  // namespace
@@ -64,7 +65,7 @@ void add_igrf_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("igrf", "IGRF-14 geomagnetic main field at a WGS84 point and date");
   cmd->add_option("--lat", opt->lat_deg, "Geodetic latitude (deg, WGS84)")->required()->check(finite_number())->check(CLI::Range(-90.0, 90.0));
   cmd->add_option("--lon", opt->lon_deg, "Longitude (deg, east positive)")->required()->check(finite_number())->check(CLI::Range(-360.0, 360.0));
-  cmd->add_option("--alt-km", opt->alt_km, "Height above the WGS84 ellipsoid (km)")->capture_default_str()->check(finite_number());
+  cmd->add_option("--alt-m", opt->alt_m, "Height above the WGS84 ellipsoid (m)")->capture_default_str()->check(finite_number());
   auto* when = cmd->add_option_group("date", "When (exactly one)");
   when->add_option("--year", opt->year, "Decimal year, e.g. 2025.62 (1900-2030)")->check(finite_number());
   when->add_option("--date", opt->date, "Calendar date YYYY-MM-DD (00:00 UTC)");
@@ -76,7 +77,7 @@ void add_igrf_command(CLI::App& app) {
     const double year = opt->date.empty() ? opt->year : geo::decimal_year_from_iso_date(opt->date);
     const std::string path = geo::locate_igrf_coefficients(opt->coeffs);
     const auto model = geo::IgrfModel::load(path);
-    const auto field = model.field_geodetic(opt->lat_deg, opt->lon_deg, opt->alt_km * 1000.0, year);
+    const auto field = model.field_geodetic(opt->lat_deg, opt->lon_deg, opt->alt_m, year);
     std::cout << (opt->json ? json(*opt, year, path, field) + "\n" : table(*opt, year, field)) << std::flush;
   });
 }

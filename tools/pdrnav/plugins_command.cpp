@@ -8,7 +8,7 @@
 
 #include "commands.hpp"
 #include "pdrnav/aiding/plugin_registry.hpp"
-#include "pdrnav/common/json_writer.hpp"
+#include "pdrnav/common/json_provenance.hpp"
 
 namespace pdrnav::cli {
 
@@ -47,7 +47,9 @@ void print_text(const PluginSearchPath& path, const std::vector<PluginListing>& 
 
 void print_json(const PluginSearchPath& path, const std::vector<PluginListing>& list) {
   JsonWriter w;
-  w.begin_object().field("host_abi", PluginLibrary::host_abi());
+  w.begin_object();
+  write_json_provenance(w);
+  w.field("command", "plugins").field("host_abi", PluginLibrary::host_abi());
   w.key("search_path").begin_array();
   for (const auto& d : path.directories()) w.value(d.string());
   w.end_array();

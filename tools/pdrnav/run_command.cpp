@@ -6,7 +6,9 @@
 #include <string>
 
 #include "commands.hpp"
-#include "pdrnav/common/json_writer.hpp"
+#include "pdrnav/common/json_provenance.hpp"
+#include "pdrnav/geo/local_geodetic_frame.hpp"
+#include "pdrnav/geo/site_field.hpp"
 #include "pdrnav/io/sensor_profile_locator.hpp"
 #include "pdrnav/pipeline/run_job.hpp"
 #include "progress_bar.hpp"
@@ -32,6 +34,7 @@ void counts_field(JsonWriter& w, const char* key, const Counts& counts) {
 
 struct RunOptions {
   std::string config, input, sensor, output, context, site, aid_log;
+  std::string origin;  // --origin LAT,LON[,ALT_M]
   bool json = false, skip_bad_rows = false, no_progress = false, verbose = false, durable = false;
 };
 
@@ -44,7 +47,10 @@ void print_summary(std::FILE* out, const RunRequest& req, const RunSummary& s) {
               s.final_position.y(), s.final_position.z(), s.final_heading_deg);
   std::fprintf(out, "stance     sensor %.3f m above the rolling contact (+- %.3f m, estimated)\n", s.pdr.rolling_height_m,
                s.pdr.rolling_height_sigma_m);
-  std::fprintf(out, "speed      %.0f samples/s (%.3f s wall)\n", s.samples_per_s, s.wall_s);
+  std::fprintf(out, "heading    walking direction = sensor heading %+.1f deg (mount yaw, %s)\n", s.mount_yaw_deg,
+               s.mount_yaw_fixed ? "from the sensor profile"
+                                 : ("estimated from " + std::to_string(s.mount_yaw_strides) + " strides").c_str());
+  std::fprintf(out, "throughput %.0f samples/s (%.3f s wall)\n", s.samples_per_s, s.wall_s);
   if (!req.output.empty() && req.output != "-") std::fprintf(out, "track      %s\n", req.output.c_str());
   if (!s.aids.empty() || s.context_switches) {
     std::string names;
@@ -61,14 +67,26 @@ void print_summary(std::FILE* out, const RunRequest& req, const RunSummary& s) {
     std::fprintf(out, "contexts   footfalls in %s\n", counts_text(s.context_footfalls).c_str());
   if (!s.classifier.type.empty())
     std::fprintf(out, "classifier %s; proposed %s\n", s.classifier.type.c_str(), counts_text(s.classifier.proposals).c_str());
+  for (const auto& [key, path] : s.plugin_files)
+    std::fprintf(out, "file       %s: %s (the plugin reads it at the start and may replace it)\n", key.c_str(), path.c_str());
   for (const auto& w : s.warnings) std::fprintf(out, "warning    %s\n", w.c_str());
 }
 
 void print_json(std::FILE* out, const RunRequest& req, const RunSummary& s) {
   const auto& t = s.pdr.timing;
   JsonWriter w;
-  w.begin_object()
-      .field("input", req.input)
+  w.begin_object();
+  write_json_provenance(w);
+  w.field("command", "run").field("config", req.config.source);
+  geo::write_site_json(w, req.config.site ? &*req.config.site : nullptr);
+  w.key("origin");
+  if (req.config.origin) {
+    const geo::GeodeticPoint& o = *req.config.origin;
+    w.begin_object().field("lat_deg", o.lat_deg).field("lon_deg", o.lon_deg).field("alt_m", o.alt_m).end_object();
+  } else {
+    w.null();
+  }
+  w.field("input", req.input)
       .field("sensor", req.profile.name)
       .field("samples", s.samples)
       .field("rows_skipped", s.rows_skipped)
@@ -79,9 +97,13 @@ void print_json(std::FILE* out, const RunRequest& req, const RunSummary& s) {
       .field("samples_per_s", s.samples_per_s);
   w.key("final_position_m").begin_array().value(s.final_position.x()).value(s.final_position.y()).value(s.final_position.z()).end_array();
   w.field("final_heading_deg", s.final_heading_deg)
+      .field("mount_yaw_deg", s.mount_yaw_deg)
+      .field("mount_yaw_strides", s.mount_yaw_strides)
+      .field("mount_yaw_fixed", s.mount_yaw_fixed)
       .field("aligned_at_s", s.pdr.aligned_at_t)
       .field("still_samples", s.pdr.still_samples)
       .field("saturated_samples", s.pdr.saturated_samples)
+      .field("accel_saturated_samples", s.pdr.accel_saturated_samples)
       .field("rolling_height_m", s.pdr.rolling_height_m)
       .field("rolling_height_sigma_m", s.pdr.rolling_height_sigma_m);
   w.key("timing")
@@ -94,6 +116,9 @@ void print_json(std::FILE* out, const RunRequest& req, const RunSummary& s) {
       .field("clock_jumps", t.clock_jumps)
       .field("stray_rows", t.stray_rows)
       .field("time_shift_s", t.time_shift_s)
+      .field("index_skips", s.index_skips)
+      .field("index_missing", s.index_missing)
+      .field("index_wraps", s.index_wraps)
       .end_object();
   w.key("aids").begin_array();
   for (const auto& a : s.aids) w.value(a);
@@ -116,6 +141,9 @@ void print_json(std::FILE* out, const RunRequest& req, const RunSummary& s) {
   w.key("classifier").begin_object().field("type", s.classifier.type).field("disabled", s.classifier.disabled);
   counts_field(w, "proposals", s.classifier.proposals);
   w.end_object();
+  w.key("plugin_files").begin_object();
+  for (const auto& [key, path] : s.plugin_files) w.field(key, path);
+  w.end_object();
   w.key("warnings").begin_array();
   for (const auto& line : s.warnings) w.value(line);
   w.end_array();
@@ -129,10 +157,13 @@ void add_run_command(CLI::App& app) {
   auto opt = std::make_shared<RunOptions>();
   CLI::App* cmd = app.add_subcommand("run", "Replay an IMU log through the PDR pipeline and write the track");
   cmd->add_option("--config", opt->config, "Deployment configuration (YAML), e.g. config/pdr-only.yaml")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--input", opt->input, "IMU log: canonical CSV or a sensor's own CSV, optionally .gz")->required();
+  cmd->add_option("--input", opt->input,
+                  "IMU log: canonical CSV or a sensor's own CSV, optionally .gz; '-' = stdin (a pipe or a FIFO works too)")
+      ->required();
   cmd->add_option("--sensor", opt->sensor, "Sensor profile name (config/sensors/NAME.yaml) or path; overrides input.sensor");
   cmd->add_option("--output", opt->output, "Track CSV to write, one row per footfall ('-' = stdout); overwritten if it exists. Refused if it is the "
-                  "same file as the input, the config or the aid log")->required();
+                  "same file as the input, the config or the aid log. Each row is flushed at its footfall, to a file, a pipe or a "
+                  "FIFO alike (no --flush needed)")->required();
   cmd->add_option("--context", opt->context,
                   "Context commands for a replay: TIME:CONTEXT,... in s from the first sample, e.g. 0:outdoor,600:indoor; a command "
                   "overrides the config's classifier until TIME:auto hands control back (docs/contexts.md)");
@@ -142,9 +173,12 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--site", opt->site,
                   "Where and when, for IGRF-14 declination and field: LAT,LON,ALT_M,DATE (deg, deg, m, YYYY-MM-DD); "
                   "overrides the config's site");
+  cmd->add_option("--origin", opt->origin,
+                  "The start point on WGS84: LAT,LON[,ALT_M] (deg, deg, m above the ellipsoid, default 0); the track then "
+                  "ends with lat_deg,lon_deg,alt_m columns. Overrides the config's origin (never taken from the site)");
   cmd->add_flag("--json", opt->json, "Print the summary as one JSON object");
   cmd->add_flag("--skip-bad-rows", opt->skip_bad_rows, "Skip malformed rows with a counted warning instead of stopping");
-  cmd->add_flag("--no-progress", opt->no_progress, "Never draw the progress bar");
+  cmd->add_flag("--no-progress", opt->no_progress, "Never draw the progress bar (never drawn for a stream input: its size is unknown)");
   cmd->add_flag("--durable", opt->durable,
                 "fsync the track (and the aid log) after every footfall, so a power cut loses at most the footfall in "
                 "progress (rows are always flushed to the OS at every footfall)");
@@ -160,6 +194,13 @@ void add_run_command(CLI::App& app) {
         throw CLI::ValidationError("--site", e.what());
       }
     }
+    if (!opt->origin.empty()) {
+      try {
+        req.config.origin = geo::parse_geodetic_point(opt->origin);
+      } catch (const std::invalid_argument& e) {
+        throw CLI::ValidationError("--origin", e.what());
+      }
+    }
     const std::string sensor = opt->sensor.empty() ? req.config.sensor_profile : opt->sensor;
     req.profile = load_sensor_profile(sensor, opt->config);
     req.input = opt->input;
@@ -170,6 +211,7 @@ void add_run_command(CLI::App& app) {
     req.durable = opt->durable;
     ProgressBar bar("pdrnav run", !opt->no_progress);
     req.progress = [&bar](double f) { bar.update(f); };
+    req.warn = [&bar](const std::string& line) { bar.log(line); };
     const RunSummary s = run_pipeline(req);
     bar.done();
     // With the track on stdout, the summary goes to stderr.

@@ -5,7 +5,8 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "pdrnav/common/json_writer.hpp"
+#include "pdrnav/common/json_provenance.hpp"
+#include "pdrnav/geo/site_field.hpp"
 #include "pdrnav/io/output_guard.hpp"
 #include "pdrnav/sim/scenario.hpp"
 #include "pdrnav/sim/simulation_writer.hpp"
@@ -19,7 +20,7 @@ struct SimulateOptions {
   std::string scenario, output, igrf;
   std::uint64_t seed = 0;
   double rate = 0.0;
-  bool json = false, ideal = false;
+  bool json = false, ideal = false, no_progress = false;
 };
 }  // namespace
 
@@ -35,6 +36,7 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_flag("--ideal", opt->ideal, "Switch every sensor error off (the exact IMU and field)");
   cmd->add_option("--igrf-coeffs", opt->igrf, "IGRF coefficient table (default: the shipped one)");
   cmd->add_flag("--json", opt->json, "Print one JSON object instead of a summary line");
+  cmd->add_flag("--no-progress", opt->no_progress, "Never draw the progress bar");
   cmd->callback([opt, seed, rate]() {
     OutputGuard guard;
     guard.input("--scenario", opt->scenario).input("--igrf-coeffs", opt->igrf);
@@ -47,12 +49,15 @@ void add_simulate_command(CLI::App& app) {
     o.ideal = opt->ideal;
     o.igrf_coefficients = opt->igrf;
     sim::WalkSimulator simulator(sim::Scenario::load(opt->scenario), o);
-    ProgressBar bar("pdrnav simulate", !opt->json);
+    ProgressBar bar("pdrnav simulate", !opt->no_progress);
     const auto sum = sim::SimulationWriter::run(simulator, opt->output, [&](double f) { bar.update(f); });
     bar.done();
     if (opt->json) {
       JsonWriter w;
-      w.begin_object().field("scenario", simulator.scenario().name).field("output", opt->output);
+      w.begin_object();
+      write_json_provenance(w);
+      w.field("command", "simulate").field("scenario", simulator.scenario().name).field("output", opt->output);
+      geo::write_site_json(w, &simulator.scenario().site);
       w.field("seed", simulator.seed()).field("rate_hz", simulator.rate_hz()).field("samples", sum.samples);
       w.field("footfalls", sum.footfalls).field("duration_s", sum.duration_s).field("distance_m", sum.distance_m);
       w.field("climb_m", sum.climb_m).field("wall_s", sum.wall_s).end_object();

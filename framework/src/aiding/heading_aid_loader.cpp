@@ -6,6 +6,7 @@
 
 #include "pdrnav/aiding/isolated_context_classifier.hpp"
 #include "pdrnav/aiding/isolated_heading_aid.hpp"
+#include "pdrnav/aiding/plugin_definition.hpp"
 #include "pdrnav/aiding/plugin_error.hpp"
 #include "pdrnav/aiding/plugin_context_classifier.hpp"
 #include "pdrnav/aiding/plugin_heading_aid.hpp"
@@ -17,64 +18,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-bool valid_instance_name(const std::string& s) {
-  if (s.empty()) return false;
-  for (char c : s)
-    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
-          c == '.'))
-      return false;
-  return true;
-}
-
-// The plugins this repository ships: heading aids (plugins/magnetometer, plugins/hde,
-// plugins/testing) and the context classifier (plugins/environment). Found by type in pdrnav's
-// own plugin directories they are built-in and run in-process by default; any other library (a
-// plugin_path or $PDRNAV_PLUGIN_PATH copy, an explicit `library:`, a third-party plugin
-// installed next to them) runs in a child process.
-bool shipped_type(const std::string& type, std::uint32_t kind) {
-  if (kind == PDRNAV_KIND_CONTEXT_CLASSIFIER) return type == "environment";
-  return type == "magnetometer" || type == "hde" || type == "null" || type == "fixed-offset";
-}
-
-fs::path resolve(const fs::path& base, const std::string& p) {
-  const fs::path path(p);
-  return path.is_absolute() || base.empty() ? path : base / path;
-}
-
-// One plugin instance's definition, read and checked (the keys common to both kinds).
-struct PluginDefinition {
-  std::string type;
-  std::string library;
-  bool optional = false;
-  std::optional<ConfigNode> params;
-};
-
-PluginDefinition read_definition(const ConfigNode& def) {
-  PluginDefinition d;
-  d.type = def.text("type", "");
-  // `type: null` is YAML's null, not the plugin "null": say so instead of "needs a type".
-  const auto keys = def.keys();
-  if (d.type.empty() && std::find(keys.begin(), keys.end(), "type") != keys.end())
-    def.fail("type", "is empty or YAML null; quote a plugin name that YAML reads as null: type: \"null\"");
-  d.library = def.text("library", "");
-  d.optional = def.boolean("optional", false);
-  d.params = def.find_child("params");
-  if (d.params && !d.params->is_map()) def.fail("params", "expected a mapping of the instance's parameters");
-  return d;
-}
-
-PluginRegistry registry_for(const std::optional<ConfigNode>& aiding, const fs::path& base) {
-  std::vector<fs::path> dirs;
-  if (aiding)
-    for (const auto& d : aiding->texts("plugin_path")) dirs.push_back(resolve(base, d));
-  return PluginRegistry(PluginSearchPath::standard(dirs));
-}
-
 // The library of a definition, of the expected kind; throws PluginError.
 std::shared_ptr<const PluginLibrary> library_for(PluginRegistry& registry, const PluginDefinition& d,
                                                  const fs::path& base, std::uint32_t kind) {
   std::shared_ptr<const PluginLibrary> lib = d.library.empty() ? registry.for_type(d.type)
-                                                               : registry.at(resolve(base, d.library));
+                                                               : registry.at(resolve_config_path(base, d.library));
   if (!d.library.empty() && !d.type.empty() && lib->info().name != d.type)
     throw PluginError(lib->info().path + ": declares plugin '" + lib->info().name + "', but type is '" + d.type + "'");
   if (lib->info().kind != kind) {
@@ -84,36 +32,6 @@ std::shared_ptr<const PluginLibrary> library_for(PluginRegistry& registry, const
                       ", not a " + want.kind_name());
   }
   return lib;
-}
-
-// `isolation` and `timeout_ms` of a definition, read and checked.
-struct IsolationRequest {
-  std::string isolation;  // "process", "in-process", or "" for the default
-  bool has_timeout = false;
-  std::chrono::milliseconds timeout{0};
-};
-
-IsolationRequest read_isolation(const ConfigNode& def) {
-  IsolationRequest r;
-  if (def.has("isolation")) r.isolation = def.choice("isolation", "process", {"process", "in-process"});
-  r.has_timeout = def.has("timeout_ms");
-  r.timeout = std::chrono::milliseconds(
-      def.integer("timeout_ms", IsolatedPluginProcess::kDefaultTimeout.count(), 1, 3'600'000));
-  return r;
-}
-
-// Whether the instance runs in a child process: as asked, else unless it is a built-in.
-// Throws PluginError (no library of that type), ConfigError (a watchdog for an in-process one).
-bool runs_isolated(const IsolationRequest& r, const ConfigNode& def, PluginRegistry& registry,
-                   const PluginDefinition& d, const fs::path& base, std::uint32_t kind) {
-  const fs::path file = d.library.empty() ? registry.file_for_type(d.type) : resolve(base, d.library);
-  const bool builtin = d.library.empty() && shipped_type(d.type, kind) && PluginSearchPath::in_builtin_directory(file);
-  const bool isolate = r.isolation.empty() ? !builtin : r.isolation == "process";
-  if (r.has_timeout && !isolate)
-    def.fail("timeout_ms", "is the watchdog of an isolated instance; this one runs in-process (isolation: " +
-                               std::string(r.isolation.empty() ? "in-process, the default for a built-in" : r.isolation) +
-                               ")");
-  return isolate;
 }
 
 // Opens the library and creates the instance (PluginHeadingAid, PluginContextClassifier);
@@ -150,7 +68,7 @@ std::vector<std::unique_ptr<HeadingAid>> load_heading_aids(const ConfigNode& aid
                                                            PluginLogSink log, std::vector<std::string>& warnings,
                                                            const std::optional<geo::SiteField>& site) {
   const fs::path base = fs::path(config_file.empty() ? aiding.file() : config_file).parent_path();
-  PluginRegistry registry = registry_for(aiding, base);
+  PluginRegistry registry = plugin_registry_for(aiding, base);
 
   std::vector<std::unique_ptr<HeadingAid>> aids;
   const auto instances = aiding.find_child("instances");
@@ -158,25 +76,20 @@ std::vector<std::unique_ptr<HeadingAid>> load_heading_aids(const ConfigNode& aid
   if (!instances->is_map()) aiding.fail("instances", "expected a mapping of instance name -> definition");
 
   for (const std::string& name : instances->keys()) {
-    const ConfigNode def = instances->child(name);
-    if (!valid_instance_name(name)) instances->fail(name, "instance names may hold only letters, digits, '_', '-', '.'");
-    if (!def.is_map()) instances->fail(name, "expected a mapping with type, library, optional, params");
-    const PluginDefinition d = read_definition(def);
-    const IsolationRequest iso = read_isolation(def);
-    def.reject_unknown_keys();
-    if (d.type.empty() && d.library.empty()) def.fail("", "needs a type (plugin name) or a library (file)");
+    const PluginDefinition d = read_heading_aid_definition(*instances, name);
 
     try {
       auto make = [&](PluginLogSink sink) {
         return make_instance<PluginHeadingAid>(registry, d, base, PDRNAV_KIND_HEADING_AID, name, std::move(sink), site);
       };
-      if (runs_isolated(iso, def, registry, d, base, PDRNAV_KIND_HEADING_AID)) {
-        aids.push_back(std::make_unique<IsolatedHeadingAid>(name, make, log, iso.timeout));
+      if (runs_isolated(d, registry, base, PDRNAV_KIND_HEADING_AID)) {
+        aids.push_back(std::make_unique<IsolatedHeadingAid>(name, make, log,
+                                                            d.timeout.value_or(IsolatedPluginProcess::kDefaultTimeout)));
       } else {
         aids.push_back(make(log));
       }
     } catch (const PluginError& e) {
-      fail_or_warn(PluginError(name, e.message(), def.where()), d.optional, name, log, warnings);
+      fail_or_warn(PluginError(name, e.message(), d.node.where()), d.optional, name, log, warnings);
     }
   }
   return aids;
@@ -188,19 +101,17 @@ std::unique_ptr<ContextClassifier> load_context_classifier(const ConfigNode& def
                                                            std::vector<std::string>& warnings,
                                                            const std::optional<geo::SiteField>& site) {
   const fs::path base = fs::path(config_file.empty() ? def.file() : config_file).parent_path();
-  const PluginDefinition d = read_definition(def);
-  const IsolationRequest iso = read_isolation(def);
-  def.reject_unknown_keys();
-  if (d.type.empty() && d.library.empty()) def.fail("", "needs a type (plugin name) or a library (file)");
-  PluginRegistry registry = registry_for(aiding, base);
+  const PluginDefinition d = read_plugin_definition(def);
+  PluginRegistry registry = plugin_registry_for(aiding, base);
   const std::string name = kClassifierInstanceName;
   try {
     auto make = [&](PluginLogSink sink) {
       return make_instance<PluginContextClassifier>(registry, d, base, PDRNAV_KIND_CONTEXT_CLASSIFIER, name,
                                                     std::move(sink), site);
     };
-    if (runs_isolated(iso, def, registry, d, base, PDRNAV_KIND_CONTEXT_CLASSIFIER))
-      return std::make_unique<IsolatedContextClassifier>(name, make, log, iso.timeout);
+    if (runs_isolated(d, registry, base, PDRNAV_KIND_CONTEXT_CLASSIFIER))
+      return std::make_unique<IsolatedContextClassifier>(name, make, log,
+                                                         d.timeout.value_or(IsolatedPluginProcess::kDefaultTimeout));
     return make(log);
   } catch (const PluginError& e) {
     // An optional classifier's failure goes to `warnings` only (the caller prints them), as it
@@ -210,6 +121,25 @@ std::unique_ptr<ContextClassifier> load_context_classifier(const ConfigNode& def
                  warnings);
   }
   return nullptr;
+}
+
+std::vector<std::pair<std::string, std::string>> plugin_file_parameters(const ConfigNode& aiding) {
+  std::vector<std::pair<std::string, std::string>> files;
+  const auto instances = aiding.find_child("instances");
+  if (!instances || !instances->is_map()) return files;
+  for (const std::string& name : instances->keys()) {
+    const auto params = instances->child(name).find_child("params");
+    if (!params || !params->is_map()) continue;
+    for (const std::string& key : params->keys()) {
+      if (key.size() < 5 || key.compare(key.size() - 5, 5, "_file") != 0) continue;
+      const std::string value = params->text(key, "");
+      if (value.empty()) continue;
+      fs::path p(value);
+      if (p.is_relative() && !params->file().empty()) p = fs::path(params->file()).parent_path() / p;
+      files.emplace_back(name + "." + key, p.lexically_normal().string());
+    }
+  }
+  return files;
 }
 
 }  // namespace pdrnav

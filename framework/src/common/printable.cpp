@@ -31,6 +31,11 @@ std::size_t utf8_length(std::string_view s) {
 
 }  // namespace
 
+std::size_t utf8_sequence_length(std::string_view text) {
+  if (text.empty()) return 0;
+  return static_cast<unsigned char>(text[0]) < 0x80 ? 1 : utf8_length(text);
+}
+
 std::string printable(std::string_view text, std::size_t max_bytes) {
   const bool cut = text.size() > max_bytes;
   if (cut) text = text.substr(0, max_bytes);

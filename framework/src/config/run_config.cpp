@@ -1,4 +1,5 @@
 #include "pdrnav/config/run_config.hpp"
+#include "pdrnav/config/site_config.hpp"
 
 #include <limits>
 #include <numbers>
@@ -119,21 +120,15 @@ RunConfig run_config_from(const ConfigNode& root) {
     if (auto n = pdr->find_child("filter")) read_filter(*n, c.pdr.filter);
     pdr->reject_unknown_keys();
   }
-  if (auto site = root.find_child("site")) {
-    geo::Site s;
-    s.latitude_deg = site->number("lat_deg", 0.0, -90.0, 90.0);
-    s.longitude_deg = site->number("lon_deg", 0.0, -180.0, 360.0);
-    s.altitude_m = site->number("alt_m", 0.0, -1000.0, 100000.0);
-    s.date = site->text("date", "");
-    for (const char* key : {"lat_deg", "lon_deg", "date"})
-      if (!site->has(key)) site->fail(key, "is required in a site");
-    try {
-      geo::validate_site(s);
-    } catch (const std::exception& e) {
-      site->fail("date", std::string("expected YYYY-MM-DD: ") + e.what());
-    }
-    site->reject_unknown_keys();
-    c.site = s;
+  if (auto site = root.find_child("site")) c.site = read_site(*site);
+  if (auto origin = root.find_child("origin")) {
+    if (!origin->is_map()) origin->fail("", "expected a mapping with lat_deg, lon_deg and optional alt_m");
+    geo::GeodeticPoint o;
+    o.lat_deg = origin->required_number("lat_deg", -90.0, 90.0);
+    o.lon_deg = origin->required_number("lon_deg", -180.0, 180.0);
+    o.alt_m = origin->number("alt_m", 0.0);
+    origin->reject_unknown_keys();
+    c.origin = o;
   }
   c.aiding = root.find_child("aiding");
   if (auto contexts = root.find_child("contexts")) read_contexts(*contexts, c.aiding, c);

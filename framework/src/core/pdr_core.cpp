@@ -186,6 +186,25 @@ void PdrCore::inflate_for_clipping(const Pending& p) {
   if (any) ++stats_.saturated_samples;
 }
 
+bool PdrCore::accel_clipped(const ImuSample& s) const {
+  const double sat = params_.filter.accel_saturation_mps2;
+  return sat > 0 && s.accel.cwiseAbs().maxCoeff() >= sat;
+}
+
+void PdrCore::inflate_for_accel_clipping(const Pending& p, bool clipped) {
+  // As for the gyro: the specific force a clip hides has one sign, so the velocity error it
+  // leaves grows linearly with the clip's length. Which way is unknown (the clipped axis
+  // turns through the strike), hence on every velocity axis.
+  if (!clipped) {
+    accel_clip_run_ = 0;
+    return;
+  }
+  const double s = params_.filter.saturated_accel_sigma_mps2 * p.dt;
+  const double n = ++accel_clip_run_;
+  filter_.add_velocity_variance(s * s * (2.0 * n - 1.0));
+  ++stats_.accel_saturated_samples;
+}
+
 void PdrCore::record_stride_samples(bool on, std::size_t max_samples) {
   record_ = on;
   record_max_ = max_samples;
@@ -201,12 +220,17 @@ bool PdrCore::process(const Pending& p, bool still) {
   const Eigen::Vector3d gyro = p.s.gyro - gyro_bias_;
   const Eigen::Vector3d accel = p.s.accel - accel_bias_;
   bool closed = false;
+  const bool clipped_accel = accel_clipped(p.s);
   if (p.dt > 0) {
     ins_.integrate(prev_gyro_, gyro, prev_accel_, accel, p.dt);
     filter_.propagate(ins_.rotation(), ins_.specific_force_world(), p.dt);
     if (params_.filter.gyro_saturation_rad_s > 0) inflate_for_clipping(p);
+    if (params_.filter.accel_saturation_mps2 > 0) inflate_for_accel_clipping(p, clipped_accel);
     ++stats_.samples_navigated;
   }
+  // A clipped accelerometer is a foot striking the ground, never a still one: the adaptive
+  // threshold of a brisk gait could otherwise take it in.
+  if (clipped_accel) still = false;
   nav_t_ = p.s.t;
   prev_gyro_ = gyro;
   prev_accel_ = accel;

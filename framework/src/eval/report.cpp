@@ -7,7 +7,7 @@
 #include <system_error>
 #include <vector>
 
-#include "pdrnav/common/json_writer.hpp"
+#include "pdrnav/common/json_provenance.hpp"
 #include "pdrnav/common/printable.hpp"
 
 namespace pdrnav::eval {
@@ -227,7 +227,9 @@ std::string format_table(const TruthScore& s, std::optional<std::uint64_t> seed)
 
 std::string to_json(const GcpScore& s) {
   JsonWriter w;
-  w.begin_object()
+  w.begin_object();
+  write_json_provenance(w);
+  w.field("command", "evaluate")
       .field("mode", "gcp")
       .field("strides", s.strides)
       .field("missed", s.missed);
@@ -252,7 +254,9 @@ std::string to_json(const GcpScore& s) {
 
 std::string to_json(const LoopScore& s) {
   JsonWriter w;
-  w.begin_object()
+  w.begin_object();
+  write_json_provenance(w);
+  w.field("command", "evaluate")
       .field("mode", "loop")
       .field("footfalls", s.footfalls)
       .field("distance_m", s.distance_m)
@@ -265,7 +269,9 @@ std::string to_json(const LoopScore& s) {
 std::string to_json(const TruthScore& s, std::optional<std::uint64_t> seed,
                     const std::vector<DisturbanceScore>* disturbance) {
   JsonWriter w;
-  w.begin_object()
+  w.begin_object();
+  write_json_provenance(w);
+  w.field("command", "evaluate")
       .field("mode", "truth")
       .field("footfalls", s.footfalls)
       .field("truth_footfalls", s.truth_footfalls)

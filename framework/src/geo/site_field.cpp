@@ -1,24 +1,17 @@
 #include "pdrnav/geo/site_field.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <vector>
+
+#include "comma_fields.hpp"
 
 namespace pdrnav::geo {
 
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-double parse_number(std::string_view s, const char* what) {
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || end != s.data() + s.size() || s.empty())
-    throw std::invalid_argument(std::string(what) + " '" + std::string(s) + "' is not a number");
-  return v;
-}
 
 }  // namespace
 
@@ -32,19 +25,13 @@ void validate_site(const Site& s) {
 }
 
 Site parse_site(std::string_view text) {
-  std::vector<std::string_view> parts;
-  for (std::size_t start = 0;;) {
-    const std::size_t comma = text.find(',', start);
-    parts.push_back(text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
+  const std::vector<std::string_view> parts = detail::split_commas(text);
   if (parts.size() != 4)
     throw std::invalid_argument("expected LAT,LON,ALT_M,DATE (4 comma-separated parts), got " + std::to_string(parts.size()));
   Site s;
-  s.latitude_deg = parse_number(parts[0], "latitude");
-  s.longitude_deg = parse_number(parts[1], "longitude");
-  s.altitude_m = parse_number(parts[2], "altitude");
+  s.latitude_deg = detail::parse_number(parts[0], "latitude");
+  s.longitude_deg = detail::parse_number(parts[1], "longitude");
+  s.altitude_m = detail::parse_number(parts[2], "altitude");
   s.date = std::string(parts[3]);
   validate_site(s);
   return s;
@@ -61,6 +48,24 @@ SiteField site_field(const Site& site, const IgrfModel& model) {
   f.horizontal_uT = b.horizontal_nT / 1000.0;
   f.enu_uT = Eigen::Vector3d(b.east_nT, b.north_nT, -b.down_nT) / 1000.0;
   return f;
+}
+
+void write_site_json(JsonWriter& w, const Site* site) {
+  w.key("site");
+  if (!site) {
+    w.null();
+    return;
+  }
+  w.begin_object()
+      .field("lat_deg", site->latitude_deg)
+      .field("lon_deg", site->longitude_deg)
+      .field("alt_m", site->altitude_m);
+  if (site->date.empty()) {
+    w.key("date").null();
+  } else {
+    w.field("date", site->date);
+  }
+  w.end_object();
 }
 
 }  // namespace pdrnav::geo

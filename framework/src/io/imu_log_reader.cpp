@@ -7,11 +7,14 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -19,6 +22,8 @@
 
 #include "pdrnav/common/error.hpp"
 #include "pdrnav/common/printable.hpp"
+#include "pdrnav/io/sample_index_clock.hpp"
+#include "pdrnav/io/text_content.hpp"
 
 namespace pdrnav {
 
@@ -26,6 +31,9 @@ namespace {
 
 // A line must fit in this, which also bounds memory whatever the file holds.
 constexpr std::size_t kMaxLine = std::size_t(1) << 20;
+
+// stdin can be read only once: a second reader would see an empty log, not the same one.
+std::atomic<bool> g_stdin_taken{false};
 
 // Value slots of one row: time, gyro xyz, accel xyz, mag xyz.
 constexpr int kSlots = 10;
@@ -113,6 +121,7 @@ struct ImuLogReader::Impl {
   ImuLogReaderStats stats;
 
   int fd = -1;
+  bool owns_fd = true;            // false for stdin
   std::size_t block = 1;          // bytes per read(2)
   std::uint64_t total = 0;
   std::uint64_t raw_offset = 0;   // file offset after the last read
@@ -141,21 +150,31 @@ struct ImuLogReader::Impl {
   std::array<std::string, kSlots> labels;
   bool use_time = false, use_mag = false;
   double time_to_s = 1.0, rate_hz = 0.0;
+  std::optional<SampleIndexClock> index_clock;  // time_unit: samples
   Eigen::Matrix3d gyro_m, accel_m, mag_m;  // axes * unit scale
   std::string error;                       // what the last failed row got wrong
 
   ~Impl() {
     if (zs_init) inflateEnd(&zs);
-    if (fd >= 0) ::close(fd);
+    if (fd >= 0 && owns_fd) ::close(fd);
   }
 
   [[noreturn]] void fail(std::size_t line, const std::string& what) const { throw InputError(path, line, what); }
 
   void open() {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) fail(0, "cannot open: is a directory");
-    fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) fail(0, std::string("cannot open: ") + std::strerror(errno));
+    if (path == "-") {
+      path = "stdin";
+      if (g_stdin_taken.exchange(true)) fail(0, "already read: a stream can be read only once (save it to a file)");
+      fd = STDIN_FILENO;
+      owns_fd = false;
+    } else {
+      std::error_code ec;
+      if (std::filesystem::is_directory(path, ec)) fail(0, "cannot open: is a directory");
+      // A FIFO blocks here until its writer opens it, as a stream should.
+      fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+      if (fd < 0) fail(0, std::string("cannot open: ") + std::strerror(errno));
+    }
+    // Only a regular file has a size to show progress against; a pipe or a FIFO has none.
     struct stat st {};
     if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) total = static_cast<std::uint64_t>(st.st_size);
     block = std::clamp<std::size_t>(options.block_size, 1, kMaxLine);
@@ -175,12 +194,17 @@ struct ImuLogReader::Impl {
       zin.assign(head, head + got);
       zs.next_in = zin.data();
       zs.avail_in = static_cast<uInt>(got);
-      while (end < 3 && !eof) refill();  // enough inflated bytes to see a BOM
     } else {
       buf.assign(head, head + got);
       end = got;
       eof = got == 0;
     }
+    // The content's first kTextCheckBytes, whatever the block size, so that the verdict is
+    // the same for every block size (and covers a BOM).
+    while (end < kTextCheckBytes && !eof) refill();
+    const std::size_t n = std::min(end, kTextCheckBytes);
+    if (const std::string why = why_not_text(std::string_view(buf.data(), n), eof && n == end); !why.empty())
+      fail(0, "not a CSV text file (" + (gz ? "gzip-compressed content: " + why : why) + ")");
     if (end - pos >= 3 && std::memcmp(buf.data(), "\xEF\xBB\xBF", 3) == 0) pos = 3;  // UTF-8 BOM
   }
 
@@ -285,6 +309,11 @@ struct ImuLogReader::Impl {
       throw ConfigError("sensor profile '" + printable(profile.name) + "': rate_hz must be positive without a time column");
     time_to_s = profile.time_to_s;
     rate_hz = profile.rate_hz;
+    if (use_time && profile.time_is_sample_index) {
+      if (!(profile.rate_hz > 0.0))
+        throw ConfigError("sensor profile '" + printable(profile.name) + "': time_unit: samples needs a positive rate_hz");
+      index_clock.emplace(profile.rate_hz);
+    }
 
     // Skip leading blank lines; the first real line is the header or the first row.
     const char *s = nullptr, *e = nullptr;
@@ -338,7 +367,7 @@ struct ImuLogReader::Impl {
         field[k] = find_named(header, c->name);
       }
       if (k >= kMag && field[k] >= 0) ++mag_found;
-      if (field[k] < 0) (k >= kMag ? missing_mag : missing).push_back("'" + printable(c->name) + "'");
+      if (field[k] < 0) (k >= kMag ? missing_mag : missing).push_back(pdrnav::quoted(c->name));
     }
     use_mag = profile.mag.has_value() && !(profile.mag_optional && mag_found == 0);
     if (use_mag) missing.insert(missing.end(), missing_mag.begin(), missing_mag.end());
@@ -439,6 +468,13 @@ struct ImuLogReader::Impl {
         return false;
       }
     }
+    // A sample index counts whole samples, exactly (a double holds integers up to 2^53).
+    if (index_clock && !(v[kTime] == std::floor(v[kTime]) && std::abs(v[kTime]) <= 9007199254740992.0)) {
+      char shown[40];
+      std::snprintf(shown, sizeof shown, "%.17g", v[kTime]);
+      error = labels[kTime] + ": not a whole sample index (time_unit: samples): " + shown;
+      return false;
+    }
     return true;
   }
 
@@ -476,7 +512,15 @@ struct ImuLogReader::Impl {
         if (stats.rows_skipped++ == 0) stats.first_skip_reason = InputError(path, line_no, error).what();
         continue;
       }
-      sample.t = use_time ? v[kTime] * time_to_s : static_cast<double>(index) / rate_hz;
+      if (index_clock) {
+        sample.t = index_clock->time_of(v[kTime]);
+        const SampleIndexStats& is = index_clock->stats();
+        stats.index_skips = is.skips;
+        stats.index_missing = is.missing;
+        stats.index_wraps = is.wraps;
+      } else {
+        sample.t = use_time ? v[kTime] * time_to_s : static_cast<double>(index) / rate_hz;
+      }
       sample.gyro.noalias() = gyro_m * Eigen::Vector3d(v[kGyro], v[kGyro + 1], v[kGyro + 2]);
       sample.accel.noalias() = accel_m * Eigen::Vector3d(v[kAccel], v[kAccel + 1], v[kAccel + 2]);
       if (use_mag) sample.mag.noalias() = mag_m * Eigen::Vector3d(v[kMag], v[kMag + 1], v[kMag + 2]);

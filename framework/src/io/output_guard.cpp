@@ -1,6 +1,7 @@
 #include "pdrnav/io/output_guard.hpp"
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <optional>
@@ -43,7 +44,14 @@ Identity identify(const std::string& path) {
 }  // namespace
 
 OutputGuard& OutputGuard::input(std::string role, std::string path) {
-  if (!path.empty() && path != "-") inputs_.push_back({std::move(role), std::move(path)});
+  // stdin redirected from a file (`--input - < track.csv`) is that file; a pipe or a
+  // terminal can be no output's file.
+  if (path == "-") {
+    struct stat st {};
+    if (::fstat(STDIN_FILENO, &st) != 0 || !S_ISREG(st.st_mode)) return *this;
+    path = "/dev/stdin";
+  }
+  if (!path.empty()) inputs_.push_back({std::move(role), std::move(path)});
   return *this;
 }
 

@@ -177,7 +177,7 @@ SensorProfile SensorProfile::load(const std::string& file) {
 SensorProfile SensorProfile::from_config(const ConfigNode& node) {
   check_known_keys(node, {"name", "header", "delimiter", "columns", "time_unit", "rate_hz", "gyro_unit",
                           "accel_unit", "mag_unit", "axes", "gyro_range_deg_s",
-                          "gyro_bias_deg_s"});
+                          "gyro_bias_deg_s", "accel_range_g", "mount_yaw_deg"});
   SensorProfile p;
   p.name = node.text("name", std::filesystem::path(node.file()).stem().string());
   p.has_header = node.boolean("header", true);
@@ -210,15 +210,29 @@ SensorProfile SensorProfile::from_config(const ConfigNode& node) {
                      "columns." + used[i].first + " reads the same column as columns." + used[j].first);
 
   // Units are required: a silent default would turn deg/s into rad/s without a trace.
+  auto parse_rate = [&node] {
+    const double rate = node.number("rate_hz", 0.0, 0.0, 1e6);
+    if (rate <= 0.0) node.fail("rate_hz", "must be positive");
+    return rate;
+  };
   if (p.time) {
-    if (!node.has("time_unit")) node.fail("time_unit", "required with a time column: one of s, ms, us, ns");
-    p.time_to_s = time_scale(node.choice("time_unit", "s", {"s", "ms", "us", "ns"}));
-    if (node.has("rate_hz")) node.fail("rate_hz", "only used without a time column; remove it or columns.time");
+    if (!node.has("time_unit")) node.fail("time_unit", "required with a time column: one of s, ms, us, ns, samples");
+    const std::string unit = node.choice("time_unit", "s", {"s", "ms", "us", "ns", "samples"});
+    p.time_is_sample_index = unit == "samples";
+    if (p.time_is_sample_index) {
+      // An index is a clock only through the rate it was sampled at.
+      if (!node.has("rate_hz"))
+        node.fail("time_unit", "samples needs rate_hz (the device's fixed sample rate in Hz): t = index / rate_hz");
+      p.rate_hz = parse_rate();
+    } else {
+      p.time_to_s = time_scale(unit);
+      if (node.has("rate_hz"))
+        node.fail("rate_hz", "only used without a time column or with time_unit: samples; remove it or columns.time");
+    }
   } else {
     if (node.has("time_unit")) node.fail("time_unit", "there is no time column (columns.time) to apply it to");
     if (!node.has("rate_hz")) node.fail("rate_hz", "required when there is no time column (columns.time)");
-    p.rate_hz = node.number("rate_hz", 0.0, 0.0, 1e6);
-    if (p.rate_hz <= 0.0) node.fail("rate_hz", "must be positive");
+    p.rate_hz = parse_rate();
   }
   if (!node.has("gyro_unit")) node.fail("gyro_unit", "required: one of rad/s, deg/s");
   p.gyro_to_rad_s = node.choice("gyro_unit", "rad/s", {"rad/s", "deg/s"}) == "deg/s" ? std::numbers::pi / 180.0 : 1.0;
@@ -226,6 +240,10 @@ SensorProfile SensorProfile::from_config(const ConfigNode& node) {
   p.gyro_bias_rad_s = node.number("gyro_bias_deg_s", 0.0, 0.0, 100.0) * std::numbers::pi / 180.0;
   if (!node.has("accel_unit")) node.fail("accel_unit", "required: one of m/s^2, g");
   p.accel_to_m_s2 = node.choice("accel_unit", "m/s^2", {"m/s^2", "g"}) == "g" ? kStandardGravity : 1.0;
+  // In g whatever accel_unit says, as datasheets give it.
+  p.accel_range_mps2 = node.number("accel_range_g", 0.0, 0.0, 1e4) * kStandardGravity;
+  if (node.find_child("mount_yaw_deg"))  // marks it read even when null (then: unknown)
+    p.mount_yaw_rad = node.number("mount_yaw_deg", 0.0, -180.0, 180.0) * std::numbers::pi / 180.0;
   if (p.mag) {
     if (!node.has("mag_unit")) node.fail("mag_unit", "required with mag columns: one of uT, nT, gauss, mG");
     p.mag_to_uT = mag_scale(node.choice("mag_unit", "uT", {"uT", "nT", "gauss", "mG"}));

@@ -38,10 +38,11 @@ std::unique_ptr<HeadingFusion> make_heading_fusion(const RunRequest& request, Ru
   if (!c.aiding && !c.classifier && c.contexts.active.empty() && request.context_timeline.empty()) return nullptr;
   // Kept by the plugin hosts for the whole run: captures only what outlives this function.
   auto warn = [&request](const std::string& line, const char* level = "warning") {
+    const std::string text = std::string("pdrnav: ") + level + ": " + line;
     if (request.warn) {
-      request.warn(line);
+      request.warn(text);
     } else {
-      std::fprintf(stderr, "pdrnav: %s: %s\n", level, line.c_str());
+      std::fprintf(stderr, "%s\n", text.c_str());
     }
   };
   std::vector<std::unique_ptr<HeadingAid>> aids;
@@ -99,6 +100,11 @@ std::vector<std::string> run_warnings(const RunRequest& req, const RunSummary& s
   }
   if (t.stray_rows) w.push_back(u(t.stray_rows) + " stray rows off the log's clock (integrated at the nominal step)");
   if (s.pdr.saturated_samples) w.push_back(u(s.pdr.saturated_samples) + " samples with the gyro at its range limit");
+  if (s.pdr.accel_saturated_samples)
+    w.push_back(u(s.pdr.accel_saturated_samples) + " samples with the accelerometer at its range limit");
+  if (s.index_skips || s.index_wraps)
+    w.push_back("sample index (time_unit: samples): " + u(s.index_skips) + " skips (" + u(s.index_missing) +
+                " samples missing), " + u(s.index_wraps) + " wraps or restarts (the time went on from the row before)");
   if (s.found_no_stance()) {
     std::snprintf(buf, sizeof buf,
                   "no stance found: the sensor was never still for %.2f s (the zero-velocity detector's test), so "
@@ -132,6 +138,7 @@ PdrParameters effective_pdr_parameters(const RunConfig& config, const SensorProf
   PdrParameters p = config.pdr;
   // Treat the last half percent of the range as clipped: saturation is rarely exact.
   if (profile.gyro_range_rad_s > 0) p.filter.gyro_saturation_rad_s = 0.995 * profile.gyro_range_rad_s;
+  if (profile.accel_range_mps2 > 0) p.filter.accel_saturation_mps2 = 0.995 * profile.accel_range_mps2;
   if (profile.gyro_bias_rad_s > 0) p.filter.initial_gyro_bias_sigma_rad_s = profile.gyro_bias_rad_s;
   return p;
 }
@@ -153,9 +160,13 @@ RunSummary run_pipeline(const RunRequest& request) {
   std::unique_ptr<HeadingFusion> fusion = make_heading_fusion(request, summary);
   std::vector<ContextCommand> timeline;
   if (!request.context_timeline.empty()) timeline = parse_context_timeline(request.context_timeline);
-  TrackBuilder track;
+  TrackBuilder track(request.profile.mount_yaw_rad);
   std::unique_ptr<TrackCsvWriter> writer;
-  if (!request.output.empty()) writer = std::make_unique<TrackCsvWriter>(request.output, request.durable);
+  if (!request.output.empty()) {
+    std::optional<geo::LocalGeodeticFrame> frame;
+    if (request.config.origin) frame.emplace(*request.config.origin);
+    writer = std::make_unique<TrackCsvWriter>(request.output, request.durable, std::move(frame));
+  }
   std::unique_ptr<AidLogWriter> aid_log;
   // Asked for, it is written even without aids (then the header alone says there were none).
   if (!request.aid_log.empty()) aid_log = std::make_unique<AidLogWriter>(request.aid_log, request.durable);
@@ -210,18 +221,23 @@ RunSummary run_pipeline(const RunRequest& request) {
     try {
       closed = core.push(s);
     } catch (const SampleTimeError& e) {
-      throw InputError(request.input, reader.line(), e.what());
+      throw InputError(reader.path(), reader.line(), e.what());
     }
     if (closed) emit(core.footfall());
-    if (request.progress && (n & 0xFFFF) == 0) request.progress(static_cast<double>(reader.bytes_consumed()) / total);
+    // A stream (stdin, a pipe, a FIFO) has no size: no fraction to show.
+    if (request.progress && reader.bytes_total() > 0 && (n & 0xFFFF) == 0)
+      request.progress(static_cast<double>(reader.bytes_consumed()) / total);
   }
   if (core.finish()) emit(core.footfall());
   if (writer) writer->close();
   if (aid_log) aid_log->close();
-  if (request.progress) request.progress(1.0);
+  if (request.progress && reader.bytes_total() > 0) request.progress(1.0);
 
   summary.samples = n;
   summary.rows_skipped = reader.stats().rows_skipped;
+  summary.index_skips = reader.stats().index_skips;
+  summary.index_missing = reader.stats().index_missing;
+  summary.index_wraps = reader.stats().index_wraps;
   summary.first_skip_reason = reader.stats().first_skip_reason;
   summary.pdr = core.stats();
   summary.samples_not_passed = core.samples_not_recorded();
@@ -230,6 +246,10 @@ RunSummary run_pipeline(const RunRequest& request) {
   summary.duration_s = last_t - first_t + summary.pdr.timing.time_shift_s;  // across clock jumps
   summary.final_position = track.last().position;
   summary.final_heading_deg = track.last().heading_rad * 180.0 / std::numbers::pi;
+  summary.mount_yaw_deg = track.mount_yaw().yaw_rad() * 180.0 / std::numbers::pi;
+  summary.mount_yaw_strides = track.mount_yaw().strides_used();
+  summary.mount_yaw_fixed = track.mount_yaw().fixed();
+  if (request.config.aiding) summary.plugin_files = plugin_file_parameters(*request.config.aiding);
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary.samples_per_s = summary.wall_s > 0 ? static_cast<double>(n) / summary.wall_s : 0.0;
   summary.warnings = run_warnings(request, summary);

@@ -6,6 +6,7 @@
 
 #include "pdrnav/common/error.hpp"
 #include "pdrnav/config/config_node.hpp"
+#include "pdrnav/config/site_config.hpp"
 #include "pdrnav/geo/igrf_model.hpp"
 #include "pdrnav/sim/random_source.hpp"
 
@@ -314,18 +315,7 @@ Scenario from_root(const ConfigNode& root) {
   sc.name = root.text("name", "scenario");
   sc.seed = root.unsigned_integer("seed", 1);
   sc.rate_hz = root.number("rate_hz", 200.0, 60.0, 1000.0);
-  if (auto site = root.find_child("site")) {
-    sc.site.latitude_deg = site->number("latitude_deg", sc.site.latitude_deg, -90.0, 90.0);
-    sc.site.longitude_deg = site->number("longitude_deg", sc.site.longitude_deg, -180.0, 360.0);
-    sc.site.altitude_m = site->number("altitude_m", sc.site.altitude_m, -1000.0, 10000.0);
-    sc.site.date = site->text("date", sc.site.date);
-    try {
-      (void)geo::decimal_year_from_iso_date(sc.site.date);
-    } catch (const std::exception& e) {
-      site->fail("date", std::string("expected YYYY-MM-DD: ") + e.what());
-    }
-    site->reject_unknown_keys();
-  }
+  if (auto site = root.find_child("site")) sc.site = read_site(*site, sc.site);
   if (auto gait = root.find_child("gait")) parse_gait(*gait, sc.gait);
   if (auto imu = root.find_child("imu")) {
     sc.imu.enabled = imu->boolean("errors", true);

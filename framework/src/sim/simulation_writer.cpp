@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "pdrnav/common/error.hpp"
+#include "pdrnav/common/json_provenance.hpp"
 #include "pdrnav/common/json_writer.hpp"
 #include "pdrnav/io/imu_csv_writer.hpp"
 
@@ -92,12 +93,13 @@ std::string SimulationWriter::meta_json(const WalkSimulator& sim, const Simulati
   const Scenario& sc = sim.scenario();
   JsonWriter w;
   w.begin_object();
+  write_json_provenance(w);
   w.field("format", "pdrnav-sim-1").field("scenario", sc.name).field("scenario_file", sc.file);
   w.field("seed", sim.seed()).field("rate_hz", sim.rate_hz()).field("samples", sum.samples);
   w.field("duration_s", sum.duration_s).field("footfalls", sum.footfalls).field("distance_m", sum.distance_m);
   w.field("climb_m", sum.climb_m).field("gravity_mps2", 9.80665);
-  w.key("site").begin_object().field("latitude_deg", sc.site.latitude_deg).field("longitude_deg", sc.site.longitude_deg);
-  w.field("altitude_m", sc.site.altitude_m).field("date", sc.site.date).field("decimal_year", sim.decimal_year()).end_object();
+  geo::write_site_json(w, &sc.site);
+  w.field("decimal_year", sim.decimal_year());
   const auto& f = sim.environment().igrf();
   w.key("igrf").begin_object().field("model", "IGRF-14");
   w.field("north_nT", f.north_nT).field("east_nT", f.east_nT).field("down_nT", f.down_nT);

@@ -24,9 +24,12 @@ const TrackPoint& TrackBuilder::add(const Footfall& f, double heading_correction
   point_.t = f.t;
   point_.position = previous + step;
   point_.velocity = velocity;
-  point_.pdr_heading_rad = f.heading_rad;
   point_.rolling_height_m = f.rolling_height_m;
-  point_.heading_rad = angles::wrap_two_pi(f.heading_rad + heading_correction_rad);
+  const double mount_yaw = mount_yaw_.add(f);
+  point_.mount_yaw_rad = mount_yaw;
+  point_.sensor_heading_rad = angles::wrap_two_pi(f.heading_rad + heading_correction_rad);
+  point_.heading_rad = angles::wrap_two_pi(point_.sensor_heading_rad + mount_yaw);
+  point_.pdr_heading_rad = angles::wrap_two_pi(f.heading_rad + mount_yaw);
   point_.roll_rad = f.accel_roll_rad;
   point_.pitch_rad = f.accel_pitch_rad;
   point_.step_length_m = step.head<2>().norm();

@@ -139,8 +139,11 @@ StoredCalibration parse_payload(const YAML::Node& root) {
   v.origin.source = need(made, "source", "made.").as<std::string>();
   v.origin.levelled_input = need(made, "levelled_input", "made.").as<bool>();
   if (const YAML::Node site = made["site"]) {
-    v.origin.site = CalibrationSite{field(site, "latitude_deg", "made.site."), field(site, "longitude_deg", "made.site."),
-                                    field(site, "altitude_m", "made.site.")};
+    // lat_deg/lon_deg/alt_m, the spelling of every site; pdrnav 0.1 wrote latitude_deg, ...
+    const bool old_spelling = site["latitude_deg"] && !site["lat_deg"];
+    v.origin.site = CalibrationSite{field(site, old_spelling ? "latitude_deg" : "lat_deg", "made.site."),
+                                    field(site, old_spelling ? "longitude_deg" : "lon_deg", "made.site."),
+                                    field(site, old_spelling ? "altitude_m" : "alt_m", "made.site.")};
   }
   c.misalignment = read_matrix<3, 3>(root, "misalignment");
   const YAML::Node h = need(root, "hard_iron_uT", "");
@@ -280,8 +283,8 @@ std::string canonical_payload(const StoredCalibration& v) {
     << "  source: " << quoted(v.origin.source) << "\n"
     << "  levelled_input: " << (v.origin.levelled_input ? "true" : "false") << "\n";
   if (v.origin.site)
-    o << "  site: {latitude_deg: " << num(v.origin.site->latitude_deg) << ", longitude_deg: "
-      << num(v.origin.site->longitude_deg) << ", altitude_m: " << num(v.origin.site->altitude_m) << "}\n";
+    o << "  site: {lat_deg: " << num(v.origin.site->latitude_deg) << ", lon_deg: "
+      << num(v.origin.site->longitude_deg) << ", alt_m: " << num(v.origin.site->altitude_m) << "}\n";
   o << "misalignment: " << matrix(c.misalignment) << "\n"
     << "hard_iron_uT: [" << num(c.hard_iron_uT.x()) << ", " << num(c.hard_iron_uT.y()) << "]\n"
     << "soft_iron_correction: " << matrix(c.soft_iron_correction) << "\n"

@@ -31,6 +31,7 @@
 // keys of `aiding` and calls reject_unknown_keys() on it once it has read its own.
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pdrnav/aiding/context_classifier.hpp"
@@ -63,5 +64,11 @@ std::unique_ptr<ContextClassifier> load_context_classifier(const ConfigNode& def
                                                            const std::string& config_file, PluginLogSink log,
                                                            std::vector<std::string>& warnings,
                                                            const std::optional<geo::SiteField>& site = std::nullopt);
+
+// The files the instances' parameters name (every params key ending in "_file", resolved as
+// the plugin's path service resolves it), as "INSTANCE.KEY" -> path: a plugin may read and
+// write them (the magnetometer module keeps its calibration in one), so the run summary says
+// where they are. Nothing is validated here; load_heading_aids does that.
+std::vector<std::pair<std::string, std::string>> plugin_file_parameters(const ConfigNode& aiding_section);
 
 }  // namespace pdrnav

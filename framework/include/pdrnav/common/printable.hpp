@@ -12,4 +12,8 @@ namespace pdrnav {
 // with "..." appended. Not quoted: the caller adds quotes if it wants them.
 std::string printable(std::string_view text, std::size_t max_bytes = 40);
 
+// Length of the valid UTF-8 sequence that starts `text` (RFC 3629: no overlongs, no
+// surrogates, at most U+10FFFF; ASCII is 1), or 0 when it is not one (or text is empty).
+std::size_t utf8_sequence_length(std::string_view text);
+
 }  // namespace pdrnav

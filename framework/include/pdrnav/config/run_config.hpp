@@ -9,6 +9,7 @@
 
 #include "pdrnav/config/config_node.hpp"
 #include "pdrnav/core/pdr_parameters.hpp"
+#include "pdrnav/geo/local_geodetic_frame.hpp"
 #include "pdrnav/geo/site_field.hpp"
 
 namespace pdrnav {
@@ -21,6 +22,9 @@ struct RunConfig {
   // site: where and when (IGRF-14 declination and reference field for the aids); none: the
   // aids fall back on what they can learn (e.g. a start-up field average, no declination).
   std::optional<geo::Site> site;
+  // origin: the start point's WGS84 position (the track's ENU origin); with it the track gets
+  // lat_deg,lon_deg,alt_m columns. Never taken from the site, which may be kilometres off.
+  std::optional<geo::GeodeticPoint> origin;
   // aiding: heading-aiding instances (validated by the plugin loader, which owns that schema).
   std::optional<ConfigNode> aiding;
   // contexts: which instances are active in which environment context.

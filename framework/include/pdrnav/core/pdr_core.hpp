@@ -29,6 +29,7 @@ struct PdrStats {
   std::uint64_t still_samples = 0;      // zero-velocity updates applied
   std::uint64_t footfalls = 0;
   std::uint64_t saturated_samples = 0;  // gyro at its range limit
+  std::uint64_t accel_saturated_samples = 0;  // accelerometer at its range limit
   std::uint64_t slow_motions = 0;       // stances ended because the foot moved slowly (not still)
   std::uint64_t alignment_restarts = 0;
   double aligned_at_t = 0.0;
@@ -85,6 +86,9 @@ class PdrCore {
   bool navigate(const ImuSample& sample, double dt);
   bool process(const Pending& p, bool still);
   void inflate_for_clipping(const Pending& p);
+  // True when an accelerometer axis is at its range limit (FilterParameters::accel_saturation_mps2).
+  bool accel_clipped(const ImuSample& s) const;
+  void inflate_for_accel_clipping(const Pending& p, bool clipped);
   bool velocity_consistent_with_rest() const;
   // standing: the correction was made while the walker stood (counted as a rest correction).
   void apply(const ErrorStateFilter::Vector& dx, bool standing = false);
@@ -140,6 +144,7 @@ class PdrCore {
   double nav_t_ = 0.0;
 
   std::uint32_t clip_run_[3] = {0, 0, 0};  // consecutive clipped samples per gyro axis
+  std::uint32_t accel_clip_run_ = 0;       // consecutive samples with a clipped accelerometer axis
 
   // The rest's current zero yaw-rate block (bias-corrected gyro about the vertical).
   struct RestRateBlock {

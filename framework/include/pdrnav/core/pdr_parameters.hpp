@@ -93,6 +93,13 @@ struct FilterParameters {
   // through the correlation, the heading that the clip spoiled.
   double gyro_saturation_rad_s = 0.0;
   double saturated_rate_sigma_rad_s = 10.0;
+  // A clipped accelerometer (a heel strike beyond the range) loses specific force of one
+  // sign. A run of n samples with an axis at or above accel_saturation_mps2 (from the sensor
+  // profile's accel_range_g; 0: never) grows the velocity variance to
+  // (saturated_accel_sigma_mps2 * n dt)^2, so the velocity gate still lets the stance that
+  // follows in; and a clipped sample is never taken for a still foot.
+  double accel_saturation_mps2 = 0.0;
+  double saturated_accel_sigma_mps2 = 50.0;
   double initial_tilt_sigma_rad = 1.0 * std::numbers::pi / 180.0;
   double initial_heading_sigma_rad = 0.1 * std::numbers::pi / 180.0;
   double initial_accel_bias_sigma_mps2 = 0.05;

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "pdrnav/common/json_writer.hpp"
 #include "pdrnav/geo/igrf_model.hpp"
 
 namespace pdrnav::geo {
@@ -35,6 +36,10 @@ Site parse_site(std::string_view text);
 
 // Checks ranges and the date; throws std::invalid_argument.
 void validate_site(const Site& site);
+
+// "site": {"lat_deg", "lon_deg", "alt_m", "date"}, the spelling of the deployment's site:,
+// or "site": null: the one JSON vocabulary of every command and meta.json.
+void write_site_json(JsonWriter& w, const Site* site);
 
 // IGRF-14 at the site. Throws std::out_of_range for a date outside the model's span.
 SiteField site_field(const Site& site, const IgrfModel& model);

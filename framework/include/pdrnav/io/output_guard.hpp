@@ -4,7 +4,8 @@
 // replace a recording with its own track. Files are compared by device and inode, so a
 // different spelling, a hard link or a symlink to the same file is caught; outputs that do
 // not exist yet are compared by their canonical path. "-" is stdout (two outputs there are
-// refused too); "" is "not given" and ignored.
+// refused too); an input "-" is stdin, compared as the file it is redirected from, if any;
+// "" is "not given" and ignored.
 #include <string>
 #include <vector>
 

@@ -14,16 +14,18 @@
 namespace pdrnav {
 
 struct RunRequest {
-  std::string input;        // IMU log (.csv or .csv.gz)
+  std::string input;        // IMU log (.csv or .csv.gz; "-" for stdin)
   std::string output;       // track CSV ("-" for stdout, "" for none)
   std::string aid_log;      // aid log CSV (io/aid_log_writer.hpp), "" for none
   SensorProfile profile = SensorProfile::canonical();
   RunConfig config;
-  // Called now and then with the fraction of the input read (0..1).
+  // Called now and then with the fraction of the input read (0..1); never for a stream
+  // (stdin, a pipe, a FIFO), whose size is unknown.
   std::function<void(double)> progress;
   // Context commands for a replay, "0:outdoor,600:indoor,..." (s from the first sample).
   std::string context_timeline;
-  // Where plugin log lines and load warnings go (empty: stderr).
+  // Where plugin log lines and load warnings go, one whole line each ("pdrnav: warning: ...";
+  // empty: stderr). The CLI routes them past its progress bar.
   std::function<void(const std::string&)> warn;
   // Pass the plugins' info lines too (e.g. each background calibration), not only warnings.
   bool verbose = false;
@@ -54,6 +56,8 @@ struct ClassifierSummary {
 struct RunSummary {
   std::uint64_t samples = 0;        // rows read from the log
   std::uint64_t rows_skipped = 0;   // bad rows skipped (skip_bad_rows)
+  // A sample-index time column's skips, indices missing, wraps (ImuLogReaderStats).
+  std::uint64_t index_skips = 0, index_missing = 0, index_wraps = 0;
   std::string first_skip_reason;
   std::uint64_t footfalls = 0;
   double distance_m = 0.0;          // horizontal path length of the track
@@ -70,6 +74,14 @@ struct RunSummary {
   std::vector<AidSummary> aid_summaries; // in the order of aids
   ClassifierSummary classifier;
   std::map<std::string, std::uint64_t> context_footfalls;  // footfalls the host spent in each context
+  // Files the aids' parameters name ("INSTANCE.KEY", path; plugin_file_parameters()): the
+  // magnetometer module's calibration file is written next to the config.
+  std::vector<std::pair<std::string, std::string>> plugin_files;
+  // The mount yaw the track's walking headings use (MountYawEstimator) and the strides it
+  // rests on (0: from the sensor profile's mount_yaw_deg, or no usable stride).
+  double mount_yaw_deg = 0.0;
+  std::uint64_t mount_yaw_strides = 0;
+  bool mount_yaw_fixed = false;
   // One line each for what a user should know about this run (skipped rows, timing faults,
   // a clipping gyro, an alignment in motion, no stance at all, ...): the text summary and
   // --json both carry them.
