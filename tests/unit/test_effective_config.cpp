@@ -73,7 +73,7 @@ TEST(EffectiveConfig, TheJsonTreeIsTheSameConfiguration) {
     SCOPED_TRACE(file);
     const RunConfig original = load_run_config(file);
     const std::string json = effective_config_json(original);
-    EXPECT_EQ(json.rfind("{\"format_version\":1,\"source\":", 0), 0u) << json.substr(0, 80);
+    EXPECT_EQ(json.rfind("{\"format_version\":1,\"pdrnav_version\":", 0), 0u) << json.substr(0, 80);
     const ConfigNode root = ConfigNode::parse(json, file);
     EXPECT_EQ(root.integer("format_version", 0), 1);
     EXPECT_EQ(root.text("source", ""), file);

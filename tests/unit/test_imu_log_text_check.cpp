@@ -76,12 +76,18 @@ TEST_F(ImuLogTextCheck, RandomBytesAreNotText) {
 TEST_F(ImuLogTextCheck, TheOffendingByteAndItsOffsetAreGiven) {
   expect_not_text(write("nul.csv", kCanonical + std::string("0.01,0,0\0,0,0,0,9.8\n", 21)), "NUL byte at offset 84");
   expect_not_text(write("ctl.csv", "t,gx,gy,gz,ax,ay,az\x01\n"), "control byte 0x01 at offset 19");
-  // Latin-1 "°" in a header: text, but not UTF-8.
-  expect_not_text(write("latin1.csv", "t (s),gx (\xB0/s)\n"),
-                  "byte 0xb0 at offset 10 is not UTF-8 (text in another encoding must be converted to UTF-8)");
+  // Many bytes that are not UTF-8: the first is named.
+  expect_not_text(write("latin1.csv", "t (s),gx (\xB0/s)\xB0\xB0\xB0\xB0\n"),
+                  "byte 0xb0 at offset 10 and 4 more are not UTF-8 (binary data, or text in another encoding: convert "
+                  "it to UTF-8)");
   expect_not_text(write("utf16.csv", std::string("\xFF\xFEt\0,\0g\0", 8)), "UTF-16 text: convert it to UTF-8");
   expect_not_text(write("walk.csv.xz", std::string("\xFD" "7zXZ\0\0\x04", 8)),
                   "xz-compressed: only gzip is read, unpack it with xz -d");
+}
+
+TEST_F(ImuLogTextCheck, AFewLatin1BytesAreStillText) {
+  // A Windows export with a Latin-1 degree sign in its header: the columns are fine.
+  EXPECT_EQ(why_not_text("t (s),gx (\xB0/s),gy (\xB0/s),gz (\xB0/s),ax,ay,az\n0,0,0,0,0,0,9.8\n", true), "");
 }
 
 TEST_F(ImuLogTextCheck, TextStaysText) {
@@ -93,8 +99,9 @@ TEST_F(ImuLogTextCheck, TextStaysText) {
   EXPECT_TRUE(reader.next(s));
   // A UTF-8 sequence cut by the check's window is not held against the file...
   EXPECT_EQ(why_not_text("abc\xE2\x86", false), "");
-  // ...but at the end of the content it is.
-  EXPECT_NE(why_not_text("abc\xE2\x86", true), "");
+  // ...and at the end of the content it is one foreign byte: a few are text, many are not.
+  EXPECT_EQ(why_not_text("abc\xE2\x86", true), "");
+  EXPECT_NE(why_not_text("a\xE2\x86 b\xE2\x86 c\xE2\x86 d\xE2\x86 e\xE2\x86", true), "");
 }
 
 TEST_F(ImuLogTextCheck, OnlyTheFirst4KiBAreJudged) {

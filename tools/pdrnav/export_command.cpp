@@ -22,12 +22,9 @@ struct ExportOptions {
   bool json = false;
 };
 
-// A bad option value: one line, like every other error, and the usage exit code. CLI11's own
-// ValidationError would add a second line ("Run with --help ..."); a CLI::RuntimeError is
-// passed through by app.exit() without printing anything.
+// A bad option value: a usage error (main() prints one line and exits 2).
 [[noreturn]] void usage_error(const std::string& option, const std::string& what) {
-  std::fprintf(stderr, "pdrnav: error: %s: %s\n", option.c_str(), what.c_str());
-  throw CLI::RuntimeError(2);
+  throw CLI::ValidationError(option, what);
 }
 
 // One value per track, or (for a shared setting) one for all; none is the default.

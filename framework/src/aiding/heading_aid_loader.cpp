@@ -132,7 +132,10 @@ std::vector<std::pair<std::string, std::string>> plugin_file_parameters(const Co
     if (!params || !params->is_map()) continue;
     for (const std::string& key : params->keys()) {
       if (key.size() < 5 || key.compare(key.size() - 5, 5, "_file") != 0) continue;
-      const std::string value = params->text(key, "");
+      // Only a path: a plugin's own "_file" key may hold anything else, and this must not fail a run.
+      const ConfigNode v = params->child(key);
+      if (v.is_map() || v.is_sequence() || v.is_null()) continue;
+      const std::string value = v.as_text();
       if (value.empty()) continue;
       fs::path p(value);
       if (p.is_relative() && !params->file().empty()) p = fs::path(params->file()).parent_path() / p;

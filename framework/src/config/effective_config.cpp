@@ -19,6 +19,7 @@
 #include "pdrnav/aiding/isolated_plugin_process.hpp"
 #include "pdrnav/aiding/plugin_definition.hpp"
 #include "pdrnav/aiding/plugin_error.hpp"
+#include "pdrnav/common/json_provenance.hpp"
 #include "pdrnav/common/json_writer.hpp"
 
 namespace pdrnav {
@@ -584,7 +585,10 @@ std::string effective_config_json(const RunConfig& config, const SensorProfile* 
                                   const std::string& profile_file) {
   JsonWriter json;
   JsonTreeWriter w(json);
-  json.begin_object().field("format_version", 1).field("source", config.source);
+  json.begin_object();
+  write_json_provenance(json);
+  // "config" is the tree itself here; the file it came from is "source".
+  json.field("command", "config").field("source", config.source);
   json.key("config");
   write_run_config(w, config);
   if (profile) {

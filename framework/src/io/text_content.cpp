@@ -1,6 +1,8 @@
 #include "pdrnav/io/text_content.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <string>
 
 #include "pdrnav/common/printable.hpp"
 
@@ -40,6 +42,11 @@ std::string at(const char* what, unsigned char byte, std::size_t offset) {
 std::string why_not_text(std::string_view head, bool whole) {
   for (const Magic& m : kMagics)
     if (head.starts_with(m.bytes)) return m.what;
+  // A few bytes that are not UTF-8 are a text in another encoding (a Latin-1 degree sign in a
+  // header), which the columns may well not need; only many of them make binary data.
+  const std::size_t max_foreign = std::max<std::size_t>(4, head.size() / 64);
+  std::size_t foreign = 0;
+  std::string first_foreign;
   for (std::size_t i = 0; i < head.size();) {
     const unsigned char c = static_cast<unsigned char>(head[i]);
     if (c == 0) return at("NUL byte", c, i);
@@ -51,7 +58,14 @@ std::string why_not_text(std::string_view head, bool whole) {
     const std::size_t n = utf8_sequence_length(head.substr(i));
     // A sequence the window cut short is not evidence (at most 3 bytes of a 4-byte one).
     if (n == 0 && !whole && head.size() - i < 4) break;
-    if (n == 0) return at("byte", c, i) + " is not UTF-8 (text in another encoding must be converted to UTF-8)";
+    if (n == 0) {
+      if (first_foreign.empty()) first_foreign = at("byte", c, i);
+      if (++foreign > max_foreign)
+        return first_foreign + " and " + std::to_string(foreign - 1) + " more are not UTF-8 (binary data, or text in " +
+               "another encoding: convert it to UTF-8)";
+      ++i;
+      continue;
+    }
     i += n;
   }
   return {};

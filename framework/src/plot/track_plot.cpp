@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "pdrnav/common/json_provenance.hpp"
 #include "pdrnav/common/json_writer.hpp"
 #include "pdrnav/plot/plot_axes.hpp"
 #include "pdrnav/plot/svg_document.hpp"
@@ -517,7 +518,9 @@ TrackPlot::TrackPlot(const PlotInput& input, const std::string& title) {
 
 std::string to_json(const TrackPlotSummary& s, const PlotInput& in, const std::string& output) {
   JsonWriter w;
-  w.begin_object().field("output", output).field("title", s.title).field("width", s.width).field("height", s.height);
+  w.begin_object();
+  write_json_provenance(w);
+  w.field("command", "plot").field("output", output).field("title", s.title).field("width", s.width).field("height", s.height);
   w.field("truth", in.kind == TruthKind::gcp ? "gcp" : in.kind == TruthKind::simulation ? "simulation" : "none");
   w.field("truth_source", in.truth_source);
   w.key("panels").begin_array();

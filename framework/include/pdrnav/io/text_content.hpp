@@ -12,8 +12,9 @@ namespace pdrnav {
 inline constexpr std::size_t kTextCheckBytes = 4096;
 
 // Why `head`, the start of a file's content, is not text: a known binary format ("PNG image",
-// "xz-compressed: ..."), or the first NUL, control byte (other than tab, CR, LF, VT, FF) or
-// byte that is not UTF-8, with its offset. "" for text. whole: head is the entire content (a
+// "xz-compressed: ..."), the first NUL or control byte (other than tab, CR, LF, VT, FF) with
+// its offset, or more than max(4, 1/64 of head) bytes that are not UTF-8 (a few are a text in
+// another encoding, e.g. a Latin-1 degree sign in a header: still text). "" for text. whole: head is the entire content (a
 // UTF-8 sequence cut at its end is then invalid, not merely cut by the check's window).
 std::string why_not_text(std::string_view head, bool whole);
 
