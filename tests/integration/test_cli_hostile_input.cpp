@@ -19,20 +19,13 @@ namespace {
 
 namespace fs = std::filesystem;
 using pdrnav::testing::CliRun;
+using pdrnav::testing::run_cli_shell;
 
 class CliHostileInput : public pdrnav::testing::ScratchDirTest {
  protected:
   // With a deadline: a run that blocks on a FIFO fails the test (exit 124) instead of hanging it.
   static CliRun run(const std::string& args) {
-    CliRun r;
-    const std::string cmd = "timeout -s KILL 60 '" + std::string(PDRNAV_CLI) + "' " + args + " 2>&1 >/dev/null";
-    FILE* pipe = ::popen(cmd.c_str(), "r");
-    if (!pipe) return r;
-    char buf[4096];
-    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) r.output.append(buf, n);
-    const int status = ::pclose(pipe);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
+    return run_cli_shell("timeout -s KILL 60 '" + std::string(PDRNAV_CLI) + "' " + args + " 2>&1 >/dev/null");
   }
   static void expect_one_line_error(const CliRun& r, const std::string& where) {
     EXPECT_NE(r.status, 0) << r.output;

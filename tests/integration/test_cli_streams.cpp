@@ -28,6 +28,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using pdrnav::testing::CliRun;
+using pdrnav::testing::run_cli_shell;
 using pdrnav::testing::json_number;
 
 const std::string kCli = PDRNAV_CLI;
@@ -56,17 +57,7 @@ class CliStreams : public pdrnav::testing::ScratchDirTest {
  protected:
   // A shell command line, stderr merged, killed after 120 s so that a blocked pipe fails the
   // test instead of hanging it.
-  static CliRun shell(const std::string& command) {
-    CliRun r;
-    const std::string cmd = "timeout -s KILL 120 sh -c " + q(command) + " 2>&1";
-    FILE* pipe = ::popen(cmd.c_str(), "r");
-    if (!pipe) return r;
-    char buf[4096];
-    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) r.output.append(buf, n);
-    const int status = ::pclose(pipe);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-  }
+  static CliRun shell(const std::string& command) { return run_cli_shell("timeout -s KILL 120 sh -c " + q(command) + " 2>&1"); }
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
   static std::string run_args(const std::string& input, const std::string& output, const std::string& sensor = "lord-3dm-gx5-25") {
     return q(kCli) + " run --config " + q(kConfig) + (sensor.empty() ? "" : " --sensor " + sensor) + " --input " + input +
