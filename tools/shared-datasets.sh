@@ -13,6 +13,7 @@ D=${DATA:-../shared/data}
 [ -x "$P" ] || { echo "shared-datasets: $P: not built (bash tools/setup.sh build)" >&2; exit 1; }
 [ -d "$D/lord-3dm-gx5-25" ] || { echo "shared-datasets: $D: no shared data here" >&2; exit 1; }
 W=$(mktemp -d)
+trap 'rm -rf "$W"' EXIT
 for cfg in pdr-only auto; do
   cp config/$cfg.yaml $W/$cfg.yaml
   for n in 31 32 33 34 35 39 42 43; do
@@ -36,4 +37,3 @@ print("%-8s x-io %s: end-to-start %.3f %% of %.1f m, mount yaw %.1f" % (sys.argv
 import json,sys; d=json.load(sys.stdin); r=json.load(open(sys.argv[2]))
 print("%-8s OpenShoe: end-to-start %.3f %% of %.1f m (%.2f m), mount yaw %.1f" % (sys.argv[1], d["end_to_start_pct"], d["distance_m"], d["end_to_start_m"], r["mount_yaw_deg"]))' $cfg $W/r.json
 done
-rm -rf $W
