@@ -1,6 +1,8 @@
 // ConfigNode on hostile input (issue 10): integers exact over the whole 64-bit range, a file
 // that is not a regular file or is too large refused before parsing, file bytes escaped.
 #include <gtest/gtest.h>
+
+#include "config_errors.hpp"
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -19,14 +21,7 @@
 namespace pdrnav {
 namespace {
 
-std::string config_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::config_error;
 
 TEST(ConfigNodeIntegers, ExactOverTheFullSignedRange) {
   const ConfigNode n = ConfigNode::parse("max: 9223372036854775807\nmin: -9223372036854775808\n"

@@ -5,6 +5,8 @@
 // the loader refuses is refused here too, with its file and line.
 #include <gtest/gtest.h>
 
+#include "config_errors.hpp"
+
 #include <filesystem>
 #include <functional>
 #include <set>
@@ -24,14 +26,7 @@ namespace fs = std::filesystem;
 using testing::expect_same_run_config;
 using testing::expect_same_sensor_profile;
 
-std::string config_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::config_error;
 
 // Every deployment in config/ and config/examples/ (a run may leave its magnetometer
 // calibration file there: that is no deployment).

@@ -2,7 +2,7 @@
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
-#include "sensor_profile_parsing.hpp"
+#include "config_errors.hpp"
 
 #include <filesystem>
 #include <fstream>

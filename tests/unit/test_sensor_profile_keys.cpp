@@ -3,7 +3,7 @@
 // direction's yaw in the sensor's levelled frame).
 #include <gtest/gtest.h>
 
-#include "sensor_profile_parsing.hpp"
+#include "config_errors.hpp"
 
 #include <cmath>
 #include <numbers>

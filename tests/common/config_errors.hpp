@@ -1,5 +1,7 @@
 #pragma once
-// Sensor profiles from YAML text in tests: the profile, or the ConfigError its loader throws.
+// Configuration errors in tests: the ConfigError message a load throws, and sensor profiles
+// from YAML text.
+#include <functional>
 #include <string>
 
 #include "pdrnav/common/error.hpp"
@@ -8,18 +10,23 @@
 
 namespace pdrnav::testing {
 
+// The ConfigError message `f` throws, or "" if it throws none.
+inline std::string config_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 inline SensorProfile parse_profile(const std::string& yaml) {
   return SensorProfile::from_config(ConfigNode::parse(yaml, "p.yaml"));
 }
 
 // The ConfigError message for `yaml`, or "" if it loads.
 inline std::string profile_error(const std::string& yaml) {
-  try {
-    parse_profile(yaml);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  return config_error([&] { parse_profile(yaml); });
 }
 
 }  // namespace pdrnav::testing
