@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(pdrnav VERSION 0.2.0 DESCRIPTION "Foot-mounted pedestrian dead reckoning framework" LANGUAGES C CXX)
+project(pdrnav VERSION 0.3.0 DESCRIPTION "Foot-mounted pedestrian dead reckoning framework" LANGUAGES C CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -29,6 +29,7 @@ find_package(ZLIB REQUIRED)
 find_package(CLI11 REQUIRED)
 # XML for the map exports (KML, GPX): Debian libtinyxml2-dev, a config package.
 find_package(tinyxml2 REQUIRED)
+find_package(Threads REQUIRED)
 # GeographicLib ships only a find module on Debian (variables, no target): wrap it here, at
 # the top, so the (static) framework's link dependency resolves in every subdirectory.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
@@ -51,6 +52,7 @@ set(PDRNAV_BUILD_FIXTURE_DIR ${CMAKE_BINARY_DIR}/lib/pdrnav/abi-fixtures)
 
 add_subdirectory(framework/sdk)
 add_subdirectory(framework)
+add_subdirectory(framework/dds)
 add_subdirectory(tools)
 add_subdirectory(plugins)
 

@@ -142,3 +142,11 @@ pdr:
 #       max_path_turn_deg: 20    #   this much; more is a building's corner
 #       min_stride_m: 0.2        #   shorter strides carry no direction
 #       unknown_strides: 10      #   strides in a row without a field reference: unknown
+
+# live: what `pdrnav live` needs beyond a run (docs/live.md); a run ignores it.
+# live:
+#   status_period_s: 1.0         # WalkerStatus published this often, s
+#   silent_after_s: 3.0          # a walker without samples for this long is silent, s
+#   walkers:                     # created at start (plugins loaded before the network starts);
+#     - name: red                # others are created when their first batch arrives
+#       sensor: lord-3dm-gx5-25  # its unit's profile (ranges, mount yaw); "" = input.sensor

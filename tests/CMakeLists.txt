@@ -5,6 +5,8 @@ include(GoogleTest)
 set(PDRNAV_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(PDRNAV_CONFIG_DIR ${PROJECT_SOURCE_DIR}/config)
 
+# pdrnav_test_binary(NAME [PROPERTIES ...]): every tests/NAME/*.cpp in one binary; the
+# properties go to each discovered test.
 function(pdrnav_test_binary name)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
   if(NOT sources)
@@ -18,7 +20,7 @@ function(pdrnav_test_binary name)
     PDRNAV_CONFIG_DIR="${PDRNAV_CONFIG_DIR}"
     PDRNAV_CLI="$<TARGET_FILE:pdrnav>")
   add_dependencies(pdrnav_${name}_tests pdrnav)
-  gtest_discover_tests(pdrnav_${name}_tests TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(pdrnav_${name}_tests TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 ${ARGN})
 endfunction()
 
 pdrnav_test_binary(unit)
@@ -75,4 +77,22 @@ endif()
 if(CMAKE_BINARY_DIR STREQUAL "${PROJECT_SOURCE_DIR}/build")
   add_test(NAME readme.commands COMMAND bash ${PROJECT_SOURCE_DIR}/tools/readme-commands.sh)
   set_tests_properties(readme.commands PROPERTIES TIMEOUT 600 LABELS "readme" RUN_SERIAL TRUE)
+endif()
+
+# Live mode (docs/live.md): real Fast DDS between pdrnav processes on loopback, one domain id
+# per test; the tests also publish and read topics themselves (pdrnav::live).
+# Under ASan: Debian's libfastrtps 2.9.1 deletes its StatisticsWriterImpl through a base of
+# another size (new-delete-type-mismatch, inside Fast DDS, at every participant's end), which
+# ASan cannot suppress by library; only these tests, which run Fast DDS, turn that one check off.
+# Each live test stops its processes itself; the timeout is a backstop against a hang.
+set(PDRNAV_LIVE_TEST_PROPERTIES PROPERTIES TIMEOUT 240 LABELS live)
+if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+  list(APPEND PDRNAV_LIVE_TEST_PROPERTIES ENVIRONMENT
+    "ASAN_OPTIONS=halt_on_error=1:print_stacktrace=1:detect_leaks=1:strict_string_checks=1:check_initialization_order=1:new_delete_type_mismatch=0")
+endif()
+pdrnav_test_binary(live ${PDRNAV_LIVE_TEST_PROPERTIES})
+if(TARGET pdrnav_live_tests)
+  target_link_libraries(pdrnav_live_tests PRIVATE pdrnav::live)
+  target_compile_definitions(pdrnav_live_tests PRIVATE PDRNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(pdrnav_live_tests pdrnav_magnetometer_plugin pdrnav_hde_plugin pdrnav_environment_plugin)
 endif()

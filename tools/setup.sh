@@ -15,12 +15,14 @@ case "$mode" in demo|test|build) ;; -h|--help) echo "$usage"; sed -n '2,7p' "$0"
 # Debian 12 packages (see docs/dependencies.md for what each is for).
 # Only what the build and the tests use; each package's reason is in docs/dependencies.md.
 packages=(cmake g++ make libeigen3-dev libceres-dev libyaml-cpp-dev libgeographiclib-dev libcli11-dev
-  libtinyxml2-dev zlib1g-dev libgtest-dev libbenchmark-dev)
+  libtinyxml2-dev zlib1g-dev libgtest-dev libbenchmark-dev
+  libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless)
 # The fuzz targets (test mode only): clang-14 and its compiler-rt, which holds the libFuzzer,
 # ASan and UBSan runtimes that -fsanitize=fuzzer,address,undefined links (only a Recommends
 # of clang-14, so --no-install-recommends would leave it out). The asan preset uses g++.
 # gdal-bin: the export tests read the KML, GeoJSON and GPX files back with GDAL's ogrinfo.
-if [ "$mode" = test ]; then packages+=(clang-14 libclang-rt-14-dev gdal-bin); fi
+# openssl: the DDS Security test makes its certificates with tools/make-test-pki.sh.
+if [ "$mode" = test ]; then packages+=(clang-14 libclang-rt-14-dev gdal-bin openssl); fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -97,7 +97,15 @@ inline void expect_same_definition(const PluginDefinition& a, const std::optiona
 // `a` is the original, `b` the one loaded back (its source may differ: it is not compared).
 inline void expect_same_run_config(const RunConfig& a, const RunConfig& b, Scalars scalars = Scalars::as_written) {
   [[maybe_unused]] const auto& [source, sensor_profile, skip_bad_rows, pdr, site, origin, aiding, contexts,
-                                classifier] = a;
+                                classifier, live] = a;
+  [[maybe_unused]] const auto& [live_walkers, live_status_period, live_silent_after] = a.live;
+  EXPECT_EQ(a.live.status_period_s, b.live.status_period_s);
+  EXPECT_EQ(a.live.silent_after_s, b.live.silent_after_s);
+  ASSERT_EQ(a.live.walkers.size(), b.live.walkers.size());
+  for (std::size_t i = 0; i < a.live.walkers.size(); ++i) {
+    EXPECT_EQ(a.live.walkers[i].name, b.live.walkers[i].name);
+    EXPECT_EQ(a.live.walkers[i].sensor, b.live.walkers[i].sensor);
+  }
   EXPECT_EQ(a.sensor_profile, b.sensor_profile);
   EXPECT_EQ(a.skip_bad_rows, b.skip_bad_rows);
 

@@ -93,7 +93,7 @@ TEST(EffectiveConfig, AConfigThatSetsNothingPrintsTheDefaults) {
     EXPECT_NE(text.find(line), std::string::npos) << line << "\n" << text;
   // Every section and key the loader reads (the reference's structure).
   const ConfigNode printed = ConfigNode::parse(text, "printed.yaml");
-  EXPECT_EQ(printed.keys(), (std::vector<std::string>{"version", "input", "pdr", "site", "origin", "aiding", "contexts"}));
+  EXPECT_EQ(printed.keys(), (std::vector<std::string>{"version", "input", "pdr", "site", "origin", "aiding", "contexts", "live"}));
   // The same keys, in the same order, as the reference documents (it leaves site, aiding and
   // contexts commented out).
   const ConfigNode reference = ConfigNode::load_file(std::string(PDRNAV_CONFIG_DIR) + "/reference.yaml");

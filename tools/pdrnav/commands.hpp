@@ -33,5 +33,9 @@ void add_calibrate_command(CLI::App& app);
 void add_config_command(CLI::App& app);
 void add_plot_command(CLI::App& app);
 void add_export_command(CLI::App& app);
+void add_live_command(CLI::App& app);
+void add_replay_command(CLI::App& app);
+void add_console_command(CLI::App& app);
+void add_command_command(CLI::App& app);
 
 }  // namespace pdrnav::cli

@@ -34,6 +34,10 @@ int main(int argc, char** argv) {
   pdrnav::cli::add_config_command(app);
   pdrnav::cli::add_plot_command(app);
   pdrnav::cli::add_export_command(app);
+  pdrnav::cli::add_live_command(app);
+  pdrnav::cli::add_replay_command(app);
+  pdrnav::cli::add_console_command(app);
+  pdrnav::cli::add_command_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -39,11 +39,12 @@ std::shared_ptr<const PluginLibrary> library_for(PluginRegistry& registry, const
 template <class Instance>
 std::unique_ptr<Instance> make_instance(PluginRegistry& registry, const PluginDefinition& d, const fs::path& base,
                                         std::uint32_t kind, const std::string& name, PluginLogSink sink,
-                                        const std::optional<geo::SiteField>& site) {
+                                        const std::optional<geo::SiteField>& site, const std::string& file_tag) {
   std::shared_ptr<const PluginLibrary> lib = library_for(registry, d, base, kind);
   auto host = std::make_unique<PluginHostServices>(name, d.params, std::move(sink));
   PluginHostServices& host_ref = *host;
   if (site) host_ref.set_site_field(*site);
+  host_ref.set_file_tag(file_tag);
   auto instance = std::make_unique<Instance>(std::move(lib), name, std::move(host));
   host_ref.reject_unknown_params();  // ConfigError: a typo is fatal even when optional
   return instance;
@@ -66,7 +67,8 @@ void fail_or_warn(const PluginError& located, bool optional, const std::string& 
 
 std::vector<std::unique_ptr<HeadingAid>> load_heading_aids(const ConfigNode& aiding, const std::string& config_file,
                                                            PluginLogSink log, std::vector<std::string>& warnings,
-                                                           const std::optional<geo::SiteField>& site) {
+                                                           const std::optional<geo::SiteField>& site,
+                                                           const std::string& file_tag) {
   const fs::path base = fs::path(config_file.empty() ? aiding.file() : config_file).parent_path();
   PluginRegistry registry = plugin_registry_for(aiding, base);
 
@@ -80,7 +82,8 @@ std::vector<std::unique_ptr<HeadingAid>> load_heading_aids(const ConfigNode& aid
 
     try {
       auto make = [&](PluginLogSink sink) {
-        return make_instance<PluginHeadingAid>(registry, d, base, PDRNAV_KIND_HEADING_AID, name, std::move(sink), site);
+        return make_instance<PluginHeadingAid>(registry, d, base, PDRNAV_KIND_HEADING_AID, name, std::move(sink), site,
+                                               file_tag);
       };
       if (runs_isolated(d, registry, base, PDRNAV_KIND_HEADING_AID)) {
         aids.push_back(std::make_unique<IsolatedHeadingAid>(name, make, log,
@@ -99,7 +102,8 @@ std::unique_ptr<ContextClassifier> load_context_classifier(const ConfigNode& def
                                                            const std::optional<ConfigNode>& aiding,
                                                            const std::string& config_file, PluginLogSink log,
                                                            std::vector<std::string>& warnings,
-                                                           const std::optional<geo::SiteField>& site) {
+                                                           const std::optional<geo::SiteField>& site,
+                                                           const std::string& file_tag) {
   const fs::path base = fs::path(config_file.empty() ? def.file() : config_file).parent_path();
   const PluginDefinition d = read_plugin_definition(def);
   PluginRegistry registry = plugin_registry_for(aiding, base);
@@ -107,7 +111,7 @@ std::unique_ptr<ContextClassifier> load_context_classifier(const ConfigNode& def
   try {
     auto make = [&](PluginLogSink sink) {
       return make_instance<PluginContextClassifier>(registry, d, base, PDRNAV_KIND_CONTEXT_CLASSIFIER, name,
-                                                    std::move(sink), site);
+                                                    std::move(sink), site, file_tag);
     };
     if (runs_isolated(d, registry, base, PDRNAV_KIND_CONTEXT_CLASSIFIER))
       return std::make_unique<IsolatedContextClassifier>(name, make, log,
@@ -123,7 +127,14 @@ std::unique_ptr<ContextClassifier> load_context_classifier(const ConfigNode& def
   return nullptr;
 }
 
-std::vector<std::pair<std::string, std::string>> plugin_file_parameters(const ConfigNode& aiding) {
+std::string tagged_file_path(const std::string& path, const std::string& tag) {
+  if (tag.empty() || path.empty()) return path;
+  fs::path p(path);
+  const std::string ext = p.extension().string();
+  return p.replace_filename(p.stem().string() + "." + tag + ext).string();
+}
+
+std::vector<std::pair<std::string, std::string>> plugin_file_parameters(const ConfigNode& aiding, const std::string& file_tag) {
   std::vector<std::pair<std::string, std::string>> files;
   const auto instances = aiding.find_child("instances");
   if (!instances || !instances->is_map()) return files;
@@ -139,7 +150,7 @@ std::vector<std::pair<std::string, std::string>> plugin_file_parameters(const Co
       if (value.empty()) continue;
       fs::path p(value);
       if (p.is_relative() && !params->file().empty()) p = fs::path(params->file()).parent_path() / p;
-      files.emplace_back(name + "." + key, p.lexically_normal().string());
+      files.emplace_back(name + "." + key, tagged_file_path(p.lexically_normal().string(), file_tag));
     }
   }
   return files;

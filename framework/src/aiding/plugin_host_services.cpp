@@ -1,5 +1,7 @@
 #include "pdrnav/aiding/plugin_host_services.hpp"
 
+#include "pdrnav/aiding/heading_aid_loader.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -142,7 +144,8 @@ std::int32_t PluginHostServices::path_cb(void* ctx, const char* key, const char*
     std::filesystem::path p(node.text(k, ""));
     if (!p.empty() && p.is_relative() && !node.file().empty())
       p = std::filesystem::path(node.file()).parent_path() / p;
-    s.texts_.push_back(p.lexically_normal().string());
+    const bool file = k.size() >= 5 && k.compare(k.size() - 5, 5, "_file") == 0;
+    s.texts_.push_back(file ? tagged_file_path(p.lexically_normal().string(), s.file_tag_) : p.lexically_normal().string());
     if (value) *value = s.texts_.back().c_str();
   });
 }

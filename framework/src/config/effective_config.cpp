@@ -432,6 +432,25 @@ void write_run_config(TreeWriter& w, const RunConfig& c) {
     w.comment("none: the context changes only on command");
   }
   w.end_map();
+
+  w.key("live");
+  w.comment("pdrnav live (docs/live.md)");
+  w.begin_map();
+  num("status_period_s", c.live.status_period_s);
+  num("silent_after_s", c.live.silent_after_s);
+  w.key("walkers");
+  w.comment("created at start; others when their first batch arrives");
+  w.begin_list(false);
+  for (const auto& walker : c.live.walkers) {
+    w.begin_map();
+    w.key("name");
+    w.text(walker.name);
+    w.key("sensor");
+    w.text(walker.sensor);
+    w.end_map();
+  }
+  w.end_list();
+  w.end_map();
   w.end_map();
 }
 

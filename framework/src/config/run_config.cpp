@@ -103,6 +103,26 @@ void read_contexts(const ConfigNode& n, const std::optional<ConfigNode>& aiding,
 }
 }  // namespace
 
+void read_live(const ConfigNode& n, LiveConfig& l) {
+  l.status_period_s = n.number("status_period_s", l.status_period_s, 0.05, 3600.0);
+  l.silent_after_s = n.number("silent_after_s", l.silent_after_s, 0.1, 3600.0);
+  if (auto walkers = n.find_child("walkers")) {
+    if (!walkers->is_sequence()) walkers->fail("", "expected a list of walkers (name, optional sensor)");
+    for (std::size_t i = 0; i < walkers->size(); ++i) {
+      const ConfigNode w = walkers->element(i);
+      LiveWalkerConfig walker;
+      walker.name = w.required_text("name");
+      if (walker.name.empty() || walker.name.size() > 64) w.fail("name", "a walker name has 1 to 64 characters");
+      for (const auto& other : l.walkers)
+        if (other.name == walker.name) w.fail("name", "walker '" + walker.name + "' is listed twice");
+      walker.sensor = w.text("sensor", "");
+      w.reject_unknown_keys();
+      l.walkers.push_back(walker);
+    }
+  }
+  n.reject_unknown_keys();
+}
+
 RunConfig run_config_from(const ConfigNode& root) {
   RunConfig c;
   c.source = root.file();
@@ -138,6 +158,7 @@ RunConfig run_config_from(const ConfigNode& root) {
     const std::vector<std::string> all = c.aiding->child("instances").keys();
     for (const auto& context : ContextManager(c.contexts).contexts()) c.contexts.active[context] = all;
   }
+  if (auto live = root.find_child("live")) read_live(*live, c.live);
   root.reject_unknown_keys();
   return c;
 }

@@ -44,10 +44,14 @@ namespace pdrnav {
 
 // config_file: the file the section came from ("" = aiding_section.file()), for relative paths.
 // site: the deployment's reference field, offered to every instance (site_field service).
+// file_tag: one walker's name when a node hosts several (`pdrnav live`): every "_file"
+// parameter then names that walker's own file (tagged_file_path), so one foot unit's
+// calibration is never another's.
 std::vector<std::unique_ptr<HeadingAid>> load_heading_aids(const ConfigNode& aiding_section,
                                                            const std::string& config_file, PluginLogSink log,
                                                            std::vector<std::string>& warnings,
-                                                           const std::optional<geo::SiteField>& site = std::nullopt);
+                                                           const std::optional<geo::SiteField>& site = std::nullopt,
+                                                           const std::string& file_tag = "");
 
 // The classifier's instance name (in messages, the aid log and the summary).
 inline constexpr const char* kClassifierInstanceName = "classifier";
@@ -63,12 +67,17 @@ std::unique_ptr<ContextClassifier> load_context_classifier(const ConfigNode& def
                                                            const std::optional<ConfigNode>& aiding_section,
                                                            const std::string& config_file, PluginLogSink log,
                                                            std::vector<std::string>& warnings,
-                                                           const std::optional<geo::SiteField>& site = std::nullopt);
+                                                           const std::optional<geo::SiteField>& site = std::nullopt,
+                                                           const std::string& file_tag = "");
 
 // The files the instances' parameters name (every params key ending in "_file", resolved as
 // the plugin's path service resolves it), as "INSTANCE.KEY" -> path: a plugin may read and
 // write them (the magnetometer module keeps its calibration in one), so the run summary says
 // where they are. Nothing is validated here; load_heading_aids does that.
-std::vector<std::pair<std::string, std::string>> plugin_file_parameters(const ConfigNode& aiding_section);
+std::vector<std::pair<std::string, std::string>> plugin_file_parameters(const ConfigNode& aiding_section,
+                                                                       const std::string& file_tag = "");
+
+// "dir/mag-calibration.yaml" tagged "red" -> "dir/mag-calibration.red.yaml" ("" leaves it).
+std::string tagged_file_path(const std::string& path, const std::string& tag);
 
 }  // namespace pdrnav

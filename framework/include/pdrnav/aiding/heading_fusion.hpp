@@ -44,6 +44,7 @@ class HeadingFusion {
                 std::unique_ptr<ContextClassifier> classifier = nullptr);
 
   ContextManager& contexts() { return contexts_; }
+  const ContextManager& contexts() const { return contexts_; }
   const std::vector<std::unique_ptr<HeadingAid>>& aids() const { return aids_; }
   // The outputs of every instance at the last footfall, in the order of aids().
   const std::vector<HeadingOutput>& last_outputs() const { return outputs_; }

@@ -32,6 +32,9 @@ class PluginHostServices {
   void set_data_time(double t) { data_time_ = t; }
   // The site's reference field for the site_field service (ABI 1.1); set before create().
   void set_site_field(const geo::SiteField& field);
+  // A walker's name: the path service gives "_file" parameters that walker's own file
+  // (tagged_file_path in heading_aid_loader.hpp); "" = as written.
+  void set_file_tag(std::string tag) { file_tag_ = std::move(tag); }
 
   // The last message the plugin logged at error level (the host quotes it when a call fails).
   const std::string& last_error() const { return last_error_; }
@@ -76,6 +79,7 @@ class PluginHostServices {
   std::uint32_t status_flags_ = 0;
   std::optional<pdrnav_site_field> site_;
   std::deque<std::string> texts_;  // config_text results: stable addresses until destruction
+  std::string file_tag_;
 };
 
 }  // namespace pdrnav

@@ -4,6 +4,7 @@
 // one place that maps YAML keys (with units in their names) to the SI parameter structs.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "pdrnav/aiding/context_manager.hpp"
 
@@ -13,6 +14,20 @@
 #include "pdrnav/geo/site_field.hpp"
 
 namespace pdrnav {
+
+// live: what `pdrnav live` needs beyond a run (docs/live.md).
+struct LiveWalkerConfig {
+  std::string name;    // the walker id on the network (ImuBatch.walker)
+  std::string sensor;  // its unit's profile (ranges, mount yaw); "" = input.sensor
+};
+struct LiveConfig {
+  // Walkers created at start (their plugins loaded before any network thread runs); others
+  // are created when their first batch arrives.
+  std::vector<LiveWalkerConfig> walkers;
+  double status_period_s = 1.0;  // WalkerStatus publication period
+  // A walker whose unit sent nothing for this long is shown as silent (console, status).
+  double silent_after_s = 3.0;
+};
 
 struct RunConfig {
   std::string source;          // the file it came from ("" for built-in defaults)
@@ -32,6 +47,7 @@ struct RunConfig {
   // contexts.classifier: the automatic context classifier's definition (type, library,
   // optional, params), loaded with the aids' plugin_path by load_context_classifier().
   std::optional<ConfigNode> classifier;
+  LiveConfig live;
 };
 
 // Reads and validates a run configuration; unknown keys and bad values throw ConfigError.

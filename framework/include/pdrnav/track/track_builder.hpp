@@ -24,6 +24,11 @@ class TrackBuilder {
                         const std::string& source = "pdr", const std::string& context = "",
                         bool absolute_heading = false);
   const TrackPoint& last() const { return point_; }
+  // The walker is at `position` now (an operator's fix): the next steps go on from there.
+  void place_at(const Eigen::Vector3d& position) {
+    point_.position = position;
+    started_ = true;
+  }
   double distance_m() const { return distance_m_; }
   const MountYawEstimator& mount_yaw() const { return mount_yaw_; }
 
