@@ -20,6 +20,8 @@ option(PDRNAV_BUILD_TESTS "Build the test suite" ON)
 option(PDRNAV_BUILD_BENCHMARKS "Build the benchmarks" ON)
 # libFuzzer harnesses (tests/fuzz); clang only, see the `fuzz` preset and tools/fuzz.sh.
 option(PDRNAV_BUILD_FUZZERS "Build the libFuzzer targets" OFF)
+# The `pdrnav` Python module (python/, docs/python.md): Debian's python3, pybind11, NumPy.
+option(PDRNAV_BUILD_PYTHON "Build the Python module" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -61,6 +63,10 @@ install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pdrnav/config)
 if(PDRNAV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+# After enable_testing(): python/ registers its pytest run with ctest.
+if(PDRNAV_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(PDRNAV_BUILD_FUZZERS)

@@ -13,7 +13,9 @@ function(pdrnav_test_binary name)
     return()
   endif()
   add_executable(pdrnav_${name}_tests ${sources})
-  target_link_libraries(pdrnav_${name}_tests PRIVATE pdrnav::framework GTest::gtest_main)
+  # The tests also write gzip logs and read XML exports themselves; the library keeps zlib and
+  # tinyxml2 private.
+  target_link_libraries(pdrnav_${name}_tests PRIVATE pdrnav::framework GTest::gtest_main ZLIB::ZLIB tinyxml2::tinyxml2)
   target_include_directories(pdrnav_${name}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
   target_compile_definitions(pdrnav_${name}_tests PRIVATE
     PDRNAV_TEST_DATA_DIR="${PDRNAV_TEST_DATA_DIR}"
@@ -67,6 +69,19 @@ add_test(NAME abi.out_of_tree_example
     -DWALK=${PDRNAV_TEST_DATA_DIR}/lord-3dm-gx5-25/SensorConnectData_32.csv.gz
     -P ${CMAKE_CURRENT_SOURCE_DIR}/abi/out_of_tree.cmake)
 set_tests_properties(abi.out_of_tree_example PROPERTIES TIMEOUT 120 LABELS "abi;out_of_tree")
+
+# The installed library is enough to build a program on it (tests/abi/library_consumer), whose
+# footfalls are the installed pdrnav's.
+add_test(NAME abi.library_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DPDRNAV_BUILD_DIR=${CMAKE_BINARY_DIR}
+    -DPDRNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/library_consumer
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -DWALK=${PDRNAV_TEST_DATA_DIR}/lord-3dm-gx5-25/SensorConnectData_32.csv.gz
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/abi/library_consumer.cmake)
+set_tests_properties(abi.library_consumer PROPERTIES TIMEOUT 300 LABELS "abi;out_of_tree")
 
 if(PDRNAV_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -16,13 +16,15 @@ case "$mode" in demo|test|build) ;; -h|--help) echo "$usage"; sed -n '2,7p' "$0"
 # Only what the build and the tests use; each package's reason is in docs/dependencies.md.
 packages=(cmake g++ make libeigen3-dev libceres-dev libyaml-cpp-dev libgeographiclib-dev libcli11-dev
   libtinyxml2-dev zlib1g-dev libgtest-dev libbenchmark-dev
-  libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless)
+  libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
+  python3-dev python3-numpy pybind11-dev python3-pybind11)
 # The fuzz targets (test mode only): clang-14 and its compiler-rt, which holds the libFuzzer,
 # ASan and UBSan runtimes that -fsanitize=fuzzer,address,undefined links (only a Recommends
 # of clang-14, so --no-install-recommends would leave it out). The asan preset uses g++.
 # gdal-bin: the export tests read the KML, GeoJSON and GPX files back with GDAL's ogrinfo.
 # openssl: the DDS Security test makes its certificates with tools/make-test-pki.sh.
-if [ "$mode" = test ]; then packages+=(clang-14 libclang-rt-14-dev gdal-bin openssl); fi
+# python3-pytest: the Python module's tests (ctest python.pytest, tests/python).
+if [ "$mode" = test ]; then packages+=(clang-14 libclang-rt-14-dev gdal-bin openssl python3-pytest); fi
 
 missing=()
 for p in "${packages[@]}"; do

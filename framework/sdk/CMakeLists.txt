@@ -1,5 +1,6 @@
 # The plugin SDK: what a plugin author compiles against (headers only) plus the CMake helper.
-# Installed as the CMake package "pdrnav" (see docs/plugin-guide.md).
+# Installed as the CMake package "pdrnav" (see docs/plugin-guide.md), which also exports the
+# library, pdrnav::pdrnav (framework/CMakeLists.txt, docs/library.md).
 add_library(pdrnav_sdk INTERFACE)
 add_library(pdrnav::sdk ALIAS pdrnav_sdk)
 set_target_properties(pdrnav_sdk PROPERTIES EXPORT_NAME sdk)
@@ -21,12 +22,13 @@ set(PDRNAV_ABI_VERSION "${_abi_major}.${_abi_minor}")
 install(DIRECTORY include/pdrnav/sdk DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pdrnav)
 install(TARGETS pdrnav_sdk EXPORT pdrnavTargets)
 set(PDRNAV_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pdrnav)
+set(PDRNAV_INSTALL_CONFIG_DIR ${CMAKE_INSTALL_DATADIR}/pdrnav/config)
 install(EXPORT pdrnavTargets NAMESPACE pdrnav:: DESTINATION ${PDRNAV_CMAKE_DIR})
 
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/pdrnavConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/pdrnavConfig.cmake
   INSTALL_DESTINATION ${PDRNAV_CMAKE_DIR}
-  PATH_VARS PDRNAV_INSTALL_PLUGIN_DIR)
+  PATH_VARS PDRNAV_INSTALL_PLUGIN_DIR PDRNAV_INSTALL_CONFIG_DIR)
 # The package version is the project's; plugins care about the ABI, checked at load time.
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pdrnavConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)

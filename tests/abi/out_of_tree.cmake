@@ -4,14 +4,7 @@
 # heading aid corridor-grid, and the context classifier timed-context switching it in.
 # Inputs: PDRNAV_BUILD_DIR PDRNAV_SOURCE_DIR WORK_DIR CXX_COMPILER C_COMPILER GENERATOR WALK
 cmake_minimum_required(VERSION 3.25)  # list() keeps empty CSV fields (CMP0007)
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    list(JOIN ARGN " " cmd)
-    message(FATAL_ERROR "failed (${rc}): ${cmd}\n${out}\n${err}")
-  endif()
-  set(run_output "${out}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/run_checked.cmake)
 
 file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)

@@ -6,7 +6,6 @@
 #include <string>
 
 #include "commands.hpp"
-#include "pdrnav/common/json_provenance.hpp"
 #include "pdrnav/geo/local_geodetic_frame.hpp"
 #include "pdrnav/geo/site_field.hpp"
 #include "pdrnav/io/sensor_profile_locator.hpp"
@@ -24,12 +23,6 @@ std::string counts_text(const Counts& counts) {
   std::string line;
   for (const auto& [name, n] : counts) line += (line.empty() ? "" : ", ") + name + " " + std::to_string(n);
   return line;
-}
-
-void counts_field(JsonWriter& w, const char* key, const Counts& counts) {
-  w.key(key).begin_object();
-  for (const auto& [name, n] : counts) w.field(name, n);
-  w.end_object();
 }
 
 struct RunOptions {
@@ -73,82 +66,7 @@ void print_summary(std::FILE* out, const RunRequest& req, const RunSummary& s) {
 }
 
 void print_json(std::FILE* out, const RunRequest& req, const RunSummary& s) {
-  const auto& t = s.pdr.timing;
-  JsonWriter w;
-  w.begin_object();
-  write_json_provenance(w);
-  w.field("command", "run").field("config", req.config.source);
-  geo::write_site_json(w, req.config.site ? &*req.config.site : nullptr);
-  w.key("origin");
-  if (req.config.origin) {
-    const geo::GeodeticPoint& o = *req.config.origin;
-    w.begin_object().field("lat_deg", o.lat_deg).field("lon_deg", o.lon_deg).field("alt_m", o.alt_m).end_object();
-  } else {
-    w.null();
-  }
-  w.field("input", req.input)
-      .field("sensor", req.profile.name)
-      .field("samples", s.samples)
-      .field("rows_skipped", s.rows_skipped)
-      .field("footfalls", s.footfalls)
-      .field("distance_m", s.distance_m)
-      .field("duration_s", s.duration_s)
-      .field("wall_s", s.wall_s)
-      .field("samples_per_s", s.samples_per_s);
-  w.key("final_position_m").begin_array().value(s.final_position.x()).value(s.final_position.y()).value(s.final_position.z()).end_array();
-  w.field("final_heading_deg", s.final_heading_deg)
-      .field("mount_yaw_deg", s.mount_yaw_deg)
-      .field("mount_yaw_strides", s.mount_yaw_strides)
-      .field("mount_yaw_fixed", s.mount_yaw_fixed)
-      .field("aligned_at_s", s.pdr.aligned_at_t)
-      .field("still_samples", s.pdr.still_samples)
-      .field("saturated_samples", s.pdr.saturated_samples)
-      .field("accel_saturated_samples", s.pdr.accel_saturated_samples)
-      .field("rolling_height_m", s.pdr.rolling_height_m)
-      .field("rolling_height_sigma_m", s.pdr.rolling_height_sigma_m);
-  w.key("timing")
-      .begin_object()
-      .field("duplicate_rows", t.duplicate_rows)
-      .field("repeated_timestamps", t.repeated_timestamps)
-      .field("gaps", t.gaps)
-      .field("longest_gap_s", t.longest_gap_s)
-      .field("time_reversals", t.time_reversals)
-      .field("clock_jumps", t.clock_jumps)
-      .field("stray_rows", t.stray_rows)
-      .field("time_shift_s", t.time_shift_s)
-      .field("index_skips", s.index_skips)
-      .field("index_missing", s.index_missing)
-      .field("index_wraps", s.index_wraps)
-      .end_object();
-  w.key("aids").begin_array();
-  for (const auto& a : s.aids) w.value(a);
-  w.end_array();
-  w.field("context_switches", s.context_switches).field("aided_footfalls", s.aided_footfalls);
-  w.key("aid_summaries").begin_array();
-  for (const auto& a : s.aid_summaries)
-    w.begin_object()
-        .field("instance", a.instance)
-        .field("footfalls", a.footfalls)
-        .field("spoke", a.spoke)
-        .field("disturbed", a.disturbed)
-        .field("last_status", a.last_status)
-        .field("refused", a.refused)
-        .field("first_refusal", a.first_refusal)
-        .field("disabled", a.disabled)
-        .end_object();
-  w.end_array();
-  counts_field(w, "context_footfalls", s.context_footfalls);
-  w.key("classifier").begin_object().field("type", s.classifier.type).field("disabled", s.classifier.disabled);
-  counts_field(w, "proposals", s.classifier.proposals);
-  w.end_object();
-  w.key("plugin_files").begin_object();
-  for (const auto& [key, path] : s.plugin_files) w.field(key, path);
-  w.end_object();
-  w.key("warnings").begin_array();
-  for (const auto& line : s.warnings) w.value(line);
-  w.end_array();
-  w.field("track", req.output).end_object();
-  std::fprintf(out, "%s\n", w.str().c_str());
+  std::fprintf(out, "%s\n", run_summary_json(req, s).c_str());
 }
 
 }  // namespace

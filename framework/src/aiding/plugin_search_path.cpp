@@ -1,5 +1,7 @@
 #include "pdrnav/aiding/plugin_search_path.hpp"
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <cstdlib>
 
@@ -39,6 +41,11 @@ std::vector<fs::path> PluginSearchPath::builtin_directories() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) dirs.push_back(exe.parent_path().parent_path() / PDRNAV_INSTALL_LIBDIR_NAME / "pdrnav" / "plugins");
+  // The library's own folder: a program of any name, anywhere, linking an installed libpdrnav.
+  static const char anchor = 0;
+  Dl_info info{};
+  if (dladdr(&anchor, &info) != 0 && info.dli_fname != nullptr)
+    dirs.push_back(fs::path(info.dli_fname).parent_path() / "pdrnav" / "plugins");
   dirs.emplace_back(PDRNAV_BUILD_PLUGIN_DIR);
   dirs.emplace_back(PDRNAV_INSTALL_PLUGIN_DIR);
   return dirs;

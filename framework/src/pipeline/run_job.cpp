@@ -9,6 +9,8 @@
 
 #include "pdrnav/aiding/heading_aid_loader.hpp"
 #include "pdrnav/common/error.hpp"
+#include "pdrnav/common/json_provenance.hpp"
+#include "pdrnav/geo/site_field.hpp"
 #include "pdrnav/io/aid_log_writer.hpp"
 #include "pdrnav/io/output_guard.hpp"
 #include "pdrnav/io/track_csv_writer.hpp"
@@ -16,6 +18,15 @@
 
 namespace pdrnav {
 
+namespace {
+using Counts = std::map<std::string, std::uint64_t>;
+
+void counts_field(JsonWriter& w, const char* key, const Counts& counts) {
+  w.key(key).begin_object();
+  for (const auto& [name, n] : counts) w.field(name, n);
+  w.end_object();
+}
+}  // namespace
 
 std::vector<std::string> run_warnings(const RunRequest& req, const RunSummary& s) {
   std::vector<std::string> w;
@@ -76,6 +87,85 @@ std::vector<std::string> run_warnings(const RunRequest& req, const RunSummary& s
   return w;
 }
 
+std::string run_summary_json(const RunRequest& req, const RunSummary& s) {
+  const auto& t = s.pdr.timing;
+  JsonWriter w;
+  w.begin_object();
+  write_json_provenance(w);
+  w.field("command", "run").field("config", req.config.source);
+  geo::write_site_json(w, req.config.site ? &*req.config.site : nullptr);
+  w.key("origin");
+  if (req.config.origin) {
+    const geo::GeodeticPoint& o = *req.config.origin;
+    w.begin_object().field("lat_deg", o.lat_deg).field("lon_deg", o.lon_deg).field("alt_m", o.alt_m).end_object();
+  } else {
+    w.null();
+  }
+  w.field("input", req.input)
+      .field("sensor", req.profile.name)
+      .field("samples", s.samples)
+      .field("rows_skipped", s.rows_skipped)
+      .field("footfalls", s.footfalls)
+      .field("distance_m", s.distance_m)
+      .field("duration_s", s.duration_s)
+      .field("wall_s", s.wall_s)
+      .field("samples_per_s", s.samples_per_s);
+  w.key("final_position_m").begin_array().value(s.final_position.x()).value(s.final_position.y()).value(s.final_position.z()).end_array();
+  w.field("final_heading_deg", s.final_heading_deg)
+      .field("mount_yaw_deg", s.mount_yaw_deg)
+      .field("mount_yaw_strides", s.mount_yaw_strides)
+      .field("mount_yaw_fixed", s.mount_yaw_fixed)
+      .field("aligned_at_s", s.pdr.aligned_at_t)
+      .field("still_samples", s.pdr.still_samples)
+      .field("saturated_samples", s.pdr.saturated_samples)
+      .field("accel_saturated_samples", s.pdr.accel_saturated_samples)
+      .field("rolling_height_m", s.pdr.rolling_height_m)
+      .field("rolling_height_sigma_m", s.pdr.rolling_height_sigma_m);
+  w.key("timing")
+      .begin_object()
+      .field("duplicate_rows", t.duplicate_rows)
+      .field("repeated_timestamps", t.repeated_timestamps)
+      .field("gaps", t.gaps)
+      .field("longest_gap_s", t.longest_gap_s)
+      .field("time_reversals", t.time_reversals)
+      .field("clock_jumps", t.clock_jumps)
+      .field("stray_rows", t.stray_rows)
+      .field("time_shift_s", t.time_shift_s)
+      .field("index_skips", s.index_skips)
+      .field("index_missing", s.index_missing)
+      .field("index_wraps", s.index_wraps)
+      .end_object();
+  w.key("aids").begin_array();
+  for (const auto& a : s.aids) w.value(a);
+  w.end_array();
+  w.field("context_switches", s.context_switches).field("aided_footfalls", s.aided_footfalls);
+  w.key("aid_summaries").begin_array();
+  for (const auto& a : s.aid_summaries)
+    w.begin_object()
+        .field("instance", a.instance)
+        .field("footfalls", a.footfalls)
+        .field("spoke", a.spoke)
+        .field("disturbed", a.disturbed)
+        .field("last_status", a.last_status)
+        .field("refused", a.refused)
+        .field("first_refusal", a.first_refusal)
+        .field("disabled", a.disabled)
+        .end_object();
+  w.end_array();
+  counts_field(w, "context_footfalls", s.context_footfalls);
+  w.key("classifier").begin_object().field("type", s.classifier.type).field("disabled", s.classifier.disabled);
+  counts_field(w, "proposals", s.classifier.proposals);
+  w.end_object();
+  w.key("plugin_files").begin_object();
+  for (const auto& [key, path] : s.plugin_files) w.field(key, path);
+  w.end_object();
+  w.key("warnings").begin_array();
+  for (const auto& line : s.warnings) w.value(line);
+  w.end_array();
+  w.field("track", req.output).end_object();
+  return w.str();
+}
+
 RunSummary run_pipeline(const RunRequest& request) {
   const auto t0 = std::chrono::steady_clock::now();
   // Before anything is opened for writing: an output must never replace an input.
@@ -123,12 +213,18 @@ RunSummary run_pipeline(const RunRequest& request) {
     } catch (const SampleTimeError& e) {
       throw InputError(reader.path(), reader.line(), e.what());
     }
-    if (p && writer) writer->write(*p);
+    if (p) {
+      if (writer) writer->write(*p);
+      if (request.on_point) request.on_point(*p);
+    }
     // A stream (stdin, a pipe, a FIFO) has no size: no fraction to show.
     if (request.progress && reader.bytes_total() > 0 && (n & 0xFFFF) == 0)
       request.progress(static_cast<double>(reader.bytes_consumed()) / total);
   }
-  if (const TrackPoint* p = walker.finish(); p && writer) writer->write(*p);
+  if (const TrackPoint* p = walker.finish()) {
+    if (writer) writer->write(*p);
+    if (request.on_point) request.on_point(*p);
+  }
   if (writer) writer->close();
   if (aid_log) aid_log->close();
   if (request.progress && reader.bytes_total() > 0) request.progress(1.0);

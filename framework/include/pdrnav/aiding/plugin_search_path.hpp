@@ -3,6 +3,7 @@
 //   1. directories given by the caller (aiding.plugin_path, `pdrnav plugins --path`),
 //   2. $PDRNAV_PLUGIN_PATH (colon-separated),
 //   3. <dir of the running executable>/../<libdir>/pdrnav/plugins (a relocated install),
+//      and <dir of libpdrnav.so>/pdrnav/plugins (a program linking the installed library),
 //   4. the build tree's plugin dir (running from a build tree),
 //   5. the installed <CMAKE_INSTALL_FULL_LIBDIR>/pdrnav/plugins.
 // Duplicates are dropped; missing directories are kept (and named when nothing is found).

@@ -33,10 +33,16 @@ struct RunRequest {
   // fsync the track and the aid log after every row (each row is flushed anyway): a power
   // cut, not only a killed process, then loses at most the footfall in progress.
   bool durable = false;
+  // Called with each track point as it is made (after the track writer has it): the Python
+  // module collects the track in memory this way, from the same loop as the CLI's.
+  std::function<void(const TrackPoint&)> on_point;
 };
 
 // The warnings of a finished run (RunSummary::warnings), from its figures.
 std::vector<std::string> run_warnings(const RunRequest& request, const RunSummary& summary);
+
+// The summary as one JSON object (`pdrnav run --json`; the Python module's Result.summary).
+std::string run_summary_json(const RunRequest& request, const RunSummary& summary);
 
 // Runs the whole pipeline. Errors in the input throw InputError after the track rows written
 // so far have been flushed and the file closed.
