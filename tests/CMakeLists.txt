@@ -78,6 +78,9 @@ add_test(NAME abi.library_consumer
     -DPDRNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/library_consumer
     -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    # A program on a sanitized libpdrnav must be sanitized too (the runtime must load first).
+    "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+    "-DEXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
     -DGENERATOR=${CMAKE_GENERATOR}
     -DWALK=${PDRNAV_TEST_DATA_DIR}/lord-3dm-gx5-25/SensorConnectData_32.csv.gz
     -P ${CMAKE_CURRENT_SOURCE_DIR}/abi/library_consumer.cmake)

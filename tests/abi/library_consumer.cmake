@@ -31,7 +31,8 @@ endforeach()
 
 run(${CMAKE_COMMAND} -S ${PDRNAV_SOURCE_DIR}/tests/abi/library_consumer -B ${consumer_build}
     -G ${GENERATOR} -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix}
-    -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DPDRNAV_HEADER_CHECK_DIR=${WORK_DIR}/headers)
+    -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DPDRNAV_HEADER_CHECK_DIR=${WORK_DIR}/headers
+    "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${EXE_LINKER_FLAGS}")
 run(${CMAKE_COMMAND} --build ${consumer_build} --parallel 2)
 
 run(${consumer_build}/footfalls ${WALK} lord-3dm-gx5-25)
