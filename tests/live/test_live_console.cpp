@@ -128,6 +128,9 @@ TEST_F(LiveConsoleTest, AWalkerWhoseUnitStopsIsShownSilent) {
   ASSERT_EQ(stopped.status, 0);
   EXPECT_NE(stopped.output.find("\"silent\":true"), std::string::npos) << stopped.output;
   EXPECT_GT(json_number(stopped.output, "footfalls"), 3) << stopped.output;
+  // The node says so too (live.silent_after_s, 3 s by default), in its log and the status.
+  EXPECT_NE(ChildProcess::read_file(path("node.err")).find("walker red: silent: no sample for"), std::string::npos)
+      << ChildProcess::read_file(path("node.err"));
 }
 
 TEST_F(LiveConsoleTest, AContextCommandSwitchesTheNextFootfall) {

@@ -35,6 +35,7 @@ struct LiveNode::Walker {
   Clock::time_point last_arrival = Clock::now();
   std::string last_warning;
   bool ended = false;  // its stream ended (finish() called): the next sample starts a new core
+  bool silent = false; // no sample for live.silent_after_s (said once, and when it comes back)
 };
 
 LiveNode::LiveNode(LiveNodeOptions options) : options_(std::move(options)) {
@@ -249,7 +250,15 @@ void LiveNode::publish_status() {
       m.time_faults(ts.time_reversals + ts.gaps + ts.clock_jumps);
       m.footfalls(s.footfalls);
       m.distance_m(s.distance_m);
-      m.last_sample_age_s(w->received ? std::chrono::duration<double>(now - w->last_arrival).count() : -1.0);
+      const double age = w->received ? std::chrono::duration<double>(now - w->last_arrival).count() : -1.0;
+      m.last_sample_age_s(age);
+      if (age > options_.config.live.silent_after_s && !w->silent) {
+        w->silent = true;
+        warn(*w, "silent: no sample for " + std::to_string(static_cast<int>(age)) + " s");
+      } else if (age >= 0.0 && age <= options_.config.live.silent_after_s && w->silent) {
+        w->silent = false;
+        warn(*w, "samples again: the track goes on");
+      }
       m.last_warning(w->last_warning.substr(0, 255));
       m.warnings(w->warnings);
       if (const HeadingFusion* f = w->nav->fusion()) {
