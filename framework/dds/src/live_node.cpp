@@ -238,18 +238,20 @@ void LiveNode::publish_status() {
     std::lock_guard<std::mutex> lock(mutex_);
     const auto now = Clock::now();
     for (auto& [name, w] : walkers_) {
-      const RunSummary s = w->nav->summary();
+      // Cheap accessors, not summary(): this runs under the lock that batches wait for.
+      const PdrStats pdr = w->nav->core().stats();
+      const auto& aids = w->nav->aid_summaries();
       WalkerStatus m;
       m.walker(name);
       m.t(w->nav->last_t());
       m.aligned(w->nav->core().aligned());
       m.samples_received(w->received);
-      m.samples_dropped(w->dropped + s.pdr.timing.duplicate_rows);
+      m.samples_dropped(w->dropped + pdr.timing.duplicate_rows);
       m.batches_lost(w->lost);
-      const TimingStats& ts = s.pdr.timing;
+      const TimingStats& ts = pdr.timing;
       m.time_faults(ts.time_reversals + ts.gaps + ts.clock_jumps);
-      m.footfalls(s.footfalls);
-      m.distance_m(s.distance_m);
+      m.footfalls(w->nav->footfalls());
+      m.distance_m(w->nav->track().distance_m());
       const double age = w->received ? std::chrono::duration<double>(now - w->last_arrival).count() : -1.0;
       m.last_sample_age_s(age);
       if (age > options_.config.live.silent_after_s && !w->silent) {
@@ -271,11 +273,11 @@ void LiveNode::publish_status() {
           const std::string& instance = f->aids()[i]->instance_name();
           const HeadingOutput& o = f->last_outputs()[i];
           if (instance == active) {
-            m.aid_status(s.aid_summaries[i].last_status.substr(0, 255));
+            m.aid_status(aids[i].last_status.substr(0, 255));
             m.disturbed((o.flags & PDRNAV_FLAG_DISTURBED) != 0);
-          } else if (!s.aid_summaries[i].last_status.empty()) {
+          } else if (!aids[i].last_status.empty()) {
             // Shadow instances keep learning (e.g. the magnetometer's calibration indoors).
-            shadow += (shadow.empty() ? "" : "; ") + instance + ": " + s.aid_summaries[i].last_status;
+            shadow += (shadow.empty() ? "" : "; ") + instance + ": " + aids[i].last_status;
           }
         }
         m.calibration(shadow.substr(0, 127));

@@ -77,6 +77,10 @@ class WalkerNavigator {
   // The active instance and its last status, "" without aiding.
   std::string active_aid() const;
 
+  // What each aid said so far, in the order of fusion()->aids() (cheap: no copy; the live
+  // node's status reads it every period).
+  const std::vector<AidSummary>& aid_summaries() const { return totals_.aid_summaries; }
+
   // The run's summary so far, its PDR, aid, classifier and track figures; the driver adds
   // what the input said (rows skipped, timing of the reader, wall time).
   RunSummary summary() const;
