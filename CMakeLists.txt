@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(pdrnav VERSION 0.3.0 DESCRIPTION "Foot-mounted pedestrian dead reckoning framework" LANGUAGES C CXX)
+project(pdrnav VERSION 0.4.0 DESCRIPTION "Foot-mounted pedestrian dead reckoning framework" LANGUAGES C CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -55,6 +55,7 @@ set(PDRNAV_BUILD_FIXTURE_DIR ${CMAKE_BINARY_DIR}/lib/pdrnav/abi-fixtures)
 add_subdirectory(framework/sdk)
 add_subdirectory(framework)
 add_subdirectory(framework/dds)
+add_subdirectory(framework/web)
 add_subdirectory(tools)
 add_subdirectory(plugins)
 

@@ -150,3 +150,7 @@ pdr:
 #   walkers:                     # created at start (plugins loaded before the network starts);
 #     - name: red                # others are created when their first batch arrives
 #       sensor: lord-3dm-gx5-25  # its unit's profile (ranges, mount yaw); "" = input.sensor
+#   map_overlay:                 # the browser console's background image (docs/console.md);
+#     image: site-plan.png       # PNG/JPEG/GIF/WebP/SVG, relative to this file; needs origin:
+#     south_west: [lat_deg, lon_deg]   # the image's corners (north up, not rotated)
+#     north_east: [lat_deg, lon_deg]

@@ -77,6 +77,7 @@ add_test(NAME abi.library_consumer
     -DPDRNAV_BUILD_DIR=${CMAKE_BINARY_DIR}
     -DPDRNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/library_consumer
+    -DSOVERSION=${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
     -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
     # A program on a sanitized libpdrnav must be sanitized too (the runtime must load first).
     "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
@@ -110,7 +111,34 @@ if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
 endif()
 pdrnav_test_binary(live ${PDRNAV_LIVE_TEST_PROPERTIES})
 if(TARGET pdrnav_live_tests)
-  target_link_libraries(pdrnav_live_tests PRIVATE pdrnav::live)
+  # The browser console's server is tested here with cpp-httplib's own client.
+  target_link_libraries(pdrnav_live_tests PRIVATE pdrnav::live pdrnav::web PkgConfig::HTTPLIB)
   target_compile_definitions(pdrnav_live_tests PRIVATE PDRNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(pdrnav_live_tests pdrnav_magnetometer_plugin pdrnav_hde_plugin pdrnav_environment_plugin)
+endif()
+
+# The browser console in a real browser (tests/browser, docs/console.md): Debian's Chromium
+# driven by puppeteer-core from npm (tools/setup.sh test installs both, and runs npm ci).
+# The processes it starts run Fast DDS: under ASan they need the live tests' options.
+find_program(PDRNAV_NODE node)
+find_program(PDRNAV_CHROMIUM chromium)
+if(PDRNAV_NODE AND PDRNAV_CHROMIUM)
+  set(browser_domain 140)
+  foreach(variant IN ITEMS console console_secure)
+    set(args "")
+    if(variant STREQUAL "console_secure")
+      set(args --secure)
+    endif()
+    add_test(NAME browser.${variant} COMMAND ${PDRNAV_NODE} ${PROJECT_SOURCE_DIR}/tests/browser/console_test.mjs ${args})
+    set(env "PDRNAV_CLI=$<TARGET_FILE:pdrnav>" "PDRNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+            "PDRNAV_TEST_OUTPUT=${CMAKE_BINARY_DIR}/Testing/browser/${variant}" "PDRNAV_DOMAIN=${browser_domain}")
+    if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+      list(APPEND env
+        "ASAN_OPTIONS=halt_on_error=1:print_stacktrace=1:detect_leaks=1:strict_string_checks=1:check_initialization_order=1:new_delete_type_mismatch=0")
+    endif()
+    set_tests_properties(browser.${variant} PROPERTIES ENVIRONMENT "${env}" TIMEOUT 300 LABELS browser)
+    math(EXPR browser_domain "${browser_domain} + 1")
+  endforeach()
+else()
+  message(STATUS "browser tests off: node or chromium not found (bash tools/setup.sh test installs them)")
 endif()

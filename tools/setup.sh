@@ -17,14 +17,21 @@ case "$mode" in demo|test|build) ;; -h|--help) echo "$usage"; sed -n '2,7p' "$0"
 packages=(cmake g++ make libeigen3-dev libceres-dev libyaml-cpp-dev libgeographiclib-dev libcli11-dev
   libtinyxml2-dev zlib1g-dev libgtest-dev libbenchmark-dev
   libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
-  python3-dev python3-numpy pybind11-dev python3-pybind11)
+  python3-dev python3-numpy pybind11-dev python3-pybind11
+  libcpp-httplib-dev pkgconf libjs-leaflet)
 # The fuzz targets (test mode only): clang-14 and its compiler-rt, which holds the libFuzzer,
 # ASan and UBSan runtimes that -fsanitize=fuzzer,address,undefined links (only a Recommends
 # of clang-14, so --no-install-recommends would leave it out). The asan preset uses g++.
 # gdal-bin: the export tests read the KML, GeoJSON and GPX files back with GDAL's ogrinfo.
 # openssl: the DDS Security test makes its certificates with tools/make-test-pki.sh.
 # python3-pytest: the Python module's tests (ctest python.pytest, tests/python).
-if [ "$mode" = test ]; then packages+=(clang-14 libclang-rt-14-dev gdal-bin openssl python3-pytest); fi
+# chromium, nodejs, npm: the browser console's tests (tests/browser) drive Debian's Chromium
+# with puppeteer-core from the npm registry; a machine that has Node.js already keeps its own.
+if [ "$mode" = test ]; then
+  packages+=(clang-14 libclang-rt-14-dev gdal-bin openssl python3-pytest chromium)
+  command -v node >/dev/null || packages+=(nodejs)
+  command -v npm >/dev/null || packages+=(npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -56,6 +63,8 @@ case "$mode" in
     ./build/bin/pdrnav evaluate build/track-walk32.csv --gcp "${walk}_GCP.csv"
     ;;
   test)
+    # puppeteer-core at the version in package-lock.json; it never downloads a browser.
+    (cd tests/browser && PUPPETEER_SKIP_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error)
     ctest --preset release -j "$jobs"
     # The same suite under ASan (with LeakSanitizer) and UBSan; any report fails its test
     # (the asan test preset sets ASAN_OPTIONS/UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1).

@@ -20,12 +20,16 @@
         <sendBufferSize>4194304</sendBufferSize>
         <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
-      <!-- One host only: tests cannot leak to, or be disturbed by, the network. -->
+      <!-- One host only: tests cannot leak to, or be disturbed by, the network.
+           Discovery there is unicast to the ports of participant ids 0..N-1 of the host; Fast
+           DDS's N = 4 leaves two participants with ids >= 4 (a node, a console and a few
+           replays on one host) unable to meet: 32. -->
       <transport_descriptor>
         <transport_id>pdrnav_udp_loopback</transport_id>
         <type>UDPv4</type>
         <sendBufferSize>4194304</sendBufferSize>
         <receiveBufferSize>4194304</receiveBufferSize>
+        <maxInitialPeersRange>32</maxInitialPeersRange>
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>

@@ -31,10 +31,12 @@
         <transport_id>pdrnav_udpv4</transport_id>
         <type>UDPv4</type>
       </transport_descriptor>
-      <!-- Loopback only: tests cannot leak to, or be disturbed by, the network. -->
+      <!-- Loopback only: tests cannot leak to, or be disturbed by, the network. Unicast
+           discovery to participant ids 0..31 (Fast DDS: 4; see pdrnav.xml). -->
       <transport_descriptor>
         <transport_id>pdrnav_udpv4_loopback</transport_id>
         <type>UDPv4</type>
+        <maxInitialPeersRange>32</maxInitialPeersRange>
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>

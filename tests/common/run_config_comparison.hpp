@@ -98,7 +98,15 @@ inline void expect_same_definition(const PluginDefinition& a, const std::optiona
 inline void expect_same_run_config(const RunConfig& a, const RunConfig& b, Scalars scalars = Scalars::as_written) {
   [[maybe_unused]] const auto& [source, sensor_profile, skip_bad_rows, pdr, site, origin, aiding, contexts,
                                 classifier, live] = a;
-  [[maybe_unused]] const auto& [live_walkers, live_status_period, live_silent_after] = a.live;
+  [[maybe_unused]] const auto& [live_walkers, live_status_period, live_silent_after, live_map_overlay] = a.live;
+  ASSERT_EQ(a.live.map_overlay.has_value(), b.live.map_overlay.has_value());
+  if (a.live.map_overlay) {
+    EXPECT_EQ(a.live.map_overlay->image, b.live.map_overlay->image);
+    EXPECT_EQ(a.live.map_overlay->south_west.lat_deg, b.live.map_overlay->south_west.lat_deg);
+    EXPECT_EQ(a.live.map_overlay->south_west.lon_deg, b.live.map_overlay->south_west.lon_deg);
+    EXPECT_EQ(a.live.map_overlay->north_east.lat_deg, b.live.map_overlay->north_east.lat_deg);
+    EXPECT_EQ(a.live.map_overlay->north_east.lon_deg, b.live.map_overlay->north_east.lon_deg);
+  }
   EXPECT_EQ(a.live.status_period_s, b.live.status_period_s);
   EXPECT_EQ(a.live.silent_after_s, b.live.silent_after_s);
   ASSERT_EQ(a.live.walkers.size(), b.live.walkers.size());

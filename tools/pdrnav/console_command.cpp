@@ -12,17 +12,22 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "commands.hpp"
 #include "dds_options.hpp"
 #include "pdrnav/common/json_provenance.hpp"
 #include "pdrnav/common/json_writer.hpp"
+#include "pdrnav/config/run_config.hpp"
 #include "pdrnav/export/geojson_track_exporter.hpp"
 #include "pdrnav/export/geodetic_track.hpp"
 #include "pdrnav/export/kml_track_exporter.hpp"
 #include "pdrnav/io/atomic_file_writer.hpp"
+#include "pdrnav/live/team_tracks.hpp"
 #include "pdrnav/live/team_watcher.hpp"
+#include "pdrnav/web/team_feed.hpp"
+#include "pdrnav/web/web_console.hpp"
 
 namespace pdrnav::cli {
 
@@ -31,78 +36,58 @@ namespace {
 struct ConsoleOptions {
   double duration_s = 0.0, silent_after_s = 3.0;
   bool json = false, footfalls = false, no_progress = false;
-  std::string kml, geojson, origin;
+  std::string kml, geojson, origin, config;
+  std::string http, http_token, leaflet_dir = "/usr/share/javascript/leaflet";
   live::DdsOptions dds;
 };
 
-double compass_deg(double rad) {
-  const double d = std::fmod(rad * 180.0 / std::numbers::pi, 360.0);
-  return d < 0.0 ? d + 360.0 : d;
+// The browser console's settings from the command line and the deployment (origin, overlay,
+// contexts). Throws CLI::ValidationError naming the option.
+web::WebConsoleOptions web_options(const ConsoleOptions& o, const std::optional<geo::LocalGeodeticFrame>& origin,
+                                   const std::optional<RunConfig>& deployment) {
+  web::WebConsoleOptions w;
+  try {
+    std::tie(w.host, w.port) = web::parse_http_address(o.http);
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError("--http", e.what());
+  }
+  w.token = o.http_token;
+  // Anyone on the site network could steer the team: off loopback, a token always.
+  if (w.token.empty() && !web::is_loopback_host(w.host)) w.token = web::make_token();
+  w.leaflet_dir = o.leaflet_dir;
+  w.origin = origin;
+  w.secure = o.dds.secure;
+  if (deployment) {
+    for (const auto& [context, instances] : deployment->contexts.active)
+      if (std::find(w.contexts.begin(), w.contexts.end(), context) == w.contexts.end()) w.contexts.push_back(context);
+    if (const auto& m = deployment->live.map_overlay) {
+      if (!origin) throw CLI::ValidationError("--config", "live.map_overlay needs an origin");
+      w.overlay = web::overlay_in_frame(m->image, m->south_west, m->north_east, *origin);
+    }
+  }
+  return w;
 }
 
-// The age of the walker's freshest news, -1 if none.
-// How old the walker's news is: since its unit's last sample (the node's status says when),
-// else since the last message of any kind.
-double age_s(const live::WalkerView& v) {
-  if (v.status && v.status->last_sample_age_s() >= 0.0) return v.status->last_sample_age_s() + v.since_status_s;
-  if (v.since_footfall_s < 0.0) return v.since_status_s;
-  if (v.since_status_s < 0.0) return v.since_footfall_s;
-  return std::min(v.since_footfall_s, v.since_status_s);
-}
+using live::compass_deg;
 
-// The status knows the context now; a footfall only at its time.
-std::string context(const live::WalkerView& v) {
-  if (v.status && !v.status->env_context().to_string().empty()) return v.status->env_context().to_string();
-  return v.last_footfall ? v.last_footfall->env_context().to_string() : "";
-}
-bool context_automatic(const live::WalkerView& v) {
-  if (v.status && !v.status->env_context().to_string().empty()) return v.status->context_automatic();
-  return v.last_footfall && v.last_footfall->context_automatic();
-}
-double distance_m(const live::WalkerView& v) {
-  if (v.last_footfall) return v.last_footfall->distance_m();
-  return v.status ? v.status->distance_m() : 0.0;
-}
+using live::context_is_automatic;
+using live::current_context;
+using live::distance_m;
+using live::news_age_s;
 
 // A walker that cannot be placed on the Earth is left off the maps (the others and the
 // console go on), with one warning for it.
 std::vector<GeodeticTrack> map_tracks(const std::vector<live::WalkerView>& walkers,
                                       const std::optional<geo::LocalGeodeticFrame>& origin,
-                                      std::set<std::string>& unplaced) {
-  std::vector<GeodeticTrack> tracks;
-  for (const auto& v : walkers) {
-    if (v.footfalls.empty()) continue;  // nothing to draw yet
-    const bool placeable = origin || std::all_of(v.footfalls.begin(), v.footfalls.end(),
-                                                 [](const live::Footfall& f) { return f.has_geodetic(); });
-    if (!placeable) {
-      if (unplaced.insert(v.name).second)
-        std::fprintf(stderr,
-                     "pdrnav: warning: walker %s: its node has no origin (footfalls without lat/lon): left off the "
-                     "maps; give --origin LAT,LON[,ALT_M]\n",
-                     v.name.c_str());
-      continue;
-    }
-    GeodeticTrack t;
-    t.name = v.name;
-    t.color = v.color;
-    for (std::size_t i = 0; i < v.footfalls.size(); ++i) {
-      const live::Footfall& f = v.footfalls[i];
-      GeodeticFootfall g;
-      g.index = i;
-      g.t = f.t();
-      if (f.has_geodetic()) {
-        g.position = {f.lat_deg(), f.lon_deg(), f.alt_m()};
-      } else {
-        g.position = origin->to_geodetic({f.x(), f.y(), f.z()});
-        t.placed_by_origin = true;
-      }
-      g.heading_deg = compass_deg(f.heading_rad());
-      g.source = f.source().to_string();
-      g.context = f.env_context().to_string();
-      t.footfalls.push_back(std::move(g));
-    }
-    tracks.push_back(std::move(t));
-  }
+                                      std::set<std::string>& warned) {
+  std::vector<std::string> unplaced;
+  auto tracks = live::geodetic_tracks(walkers, origin, unplaced);
+  for (const auto& name : unplaced)
+    if (warned.insert(name).second)
+      std::fprintf(stderr,
+                   "pdrnav: warning: walker %s: its node has no origin (footfalls without lat/lon): left off the "
+                   "maps; give --origin LAT,LON[,ALT_M]\n",
+                   name.c_str());
   return tracks;
 }
 
@@ -125,8 +110,8 @@ std::string walker_line(const live::WalkerView& v) {
   }
   const std::string aid = s ? s->active_aid().to_string() : "";
   std::snprintf(buf, sizeof buf, "%-12s x %8.1f y %8.1f %8.1f m %5zu ff  %-8s %-4s aid %-10s %5.1f s%s%s", v.name.c_str(),
-                f ? f->x() : 0.0, f ? f->y() : 0.0, distance_m(v), v.footfall_count, context(v).c_str(),
-                context_automatic(v) ? "auto" : "set", aid.empty() ? "-" : aid.c_str(), age_s(v),
+                f ? f->x() : 0.0, f ? f->y() : 0.0, distance_m(v), v.footfall_count, current_context(v).c_str(),
+                context_is_automatic(v) ? "auto" : "set", aid.empty() ? "-" : aid.c_str(), news_age_s(v),
                 v.silent ? "  SILENT" : "", warning.c_str());
   return buf;
 }
@@ -174,9 +159,9 @@ void print_json(const ConsoleOptions& o, const std::vector<live::WalkerView>& wa
     opt_num("last_x", f.has_value(), f ? f->x() : 0.0);
     opt_num("last_y", f.has_value(), f ? f->y() : 0.0);
     opt_num("heading_deg", f.has_value(), f ? compass_deg(f->heading_rad()) : 0.0);
-    w.field("context", context(v)).field("context_automatic", context_automatic(v));
+    w.field("context", current_context(v)).field("context_automatic", context_is_automatic(v));
     opt_num("source", f.has_value(), f ? f->source().to_string() : std::string());
-    w.field("silent", v.silent).field("age_s", age_s(v));
+    w.field("silent", v.silent).field("age_s", news_age_s(v));
     opt_num("samples_received", s.has_value(), s ? s->samples_received() : 0ULL);
     opt_num("samples_dropped", s.has_value(), s ? s->samples_dropped() : 0ULL);
     opt_num("batches_lost", s.has_value(), s ? s->batches_lost() : 0ULL);
@@ -228,10 +213,26 @@ void add_console_command(CLI::App& app) {
   cmd->add_option("--origin", opt->origin,
                   "LAT,LON[,ALT_M] of ENU (0,0,0) for the maps, for nodes without an origin (their footfalls have no "
                   "lat/lon); footfalls with lat/lon keep theirs");
+  cmd->add_option("--http", opt->http,
+                  "Also serve the browser console (docs/console.md) at [HOST:]PORT (host default 127.0.0.1; port 0: "
+                  "any free one); its address is the first line printed. Off loopback it needs a token (made up if "
+                  "--http-token is not given)");
+  cmd->add_option("--http-token", opt->http_token,
+                  "With --http: every request of the page's API must carry this token (the printed address has it)");
+  cmd->add_option("--leaflet-dir", opt->leaflet_dir, "With --http: where Leaflet is (Debian's libjs-leaflet)")
+      ->default_str("/usr/share/javascript/leaflet");
+  cmd->add_option("--config", opt->config,
+                  "The deployment (YAML): its origin places the maps (unless --origin), its live.map_overlay image goes "
+                  "under the browser console's tracks, its contexts are offered on the page")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--no-progress", opt->no_progress, "Never redraw in place: a block of lines every 5 s, as on a pipe");
   add_dds_options(cmd, opt->dds);
   cmd->callback([opt]() {
     if (opt->footfalls && !opt->json) throw CLI::ValidationError("--footfalls", "needs --json");
+    if ((!opt->http_token.empty() || opt->leaflet_dir != "/usr/share/javascript/leaflet") && opt->http.empty())
+      throw CLI::ValidationError("--http-token/--leaflet-dir", "needs --http");
+    std::optional<RunConfig> deployment;
+    if (!opt->config.empty()) deployment = load_run_config(opt->config);  // ConfigError: file, line, key
     std::optional<geo::LocalGeodeticFrame> origin;
     if (!opt->origin.empty()) {
       try {
@@ -239,13 +240,30 @@ void add_console_command(CLI::App& app) {
       } catch (const std::invalid_argument& e) {
         throw CLI::ValidationError("--origin", e.what());
       }
+    } else if (deployment && deployment->origin) {
+      origin.emplace(*deployment->origin);
     }
+    std::optional<web::WebConsoleOptions> http;
+    if (!opt->http.empty()) http = web_options(*opt, origin, deployment);
     const bool maps = !opt->kml.empty() || !opt->geojson.empty();
     install_stop_handlers();
     live::TeamWatcherOptions wo;
     wo.dds = opt->dds;
     wo.silent_after_s = opt->silent_after_s;
     live::TeamWatcher watcher(wo);
+    std::optional<web::TeamFeed> feed;
+    std::unique_ptr<web::WebConsole> page;
+    if (http) {
+      feed.emplace();
+      try {
+        page = std::make_unique<web::WebConsole>(*http, watcher, *feed);
+      } catch (const std::runtime_error& e) {
+        throw CLI::ValidationError("--http", e.what());
+      }
+      // First line, flushed: scripts and tests read the address (with its port) from here.
+      std::printf("pdrnav console: %s\n", page->url().c_str());
+      std::fflush(stdout);
+    }
 
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
@@ -269,6 +287,7 @@ void add_console_command(CLI::App& app) {
     while (!stop_requested() && !due()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       const auto now = Clock::now();
+      if (feed) feed->update(watcher);
       if (maps && now >= next_map && watcher.version() != mapped_version) {
         mapped_version = watcher.version();
         write_maps(*opt, watcher.snapshot(true), origin, unplaced);
@@ -279,6 +298,7 @@ void add_console_command(CLI::App& app) {
         next_draw = now + draw_period;
       }
     }
+    if (page) page->stop();  // the pages' streams end first: nothing is served from a closing watcher
     const auto walkers = watcher.snapshot(opt->footfalls || maps);
     // Always at the end: the files hold the whole track even if the last second changed nothing.
     if (maps) write_maps(*opt, walkers, origin, unplaced);

@@ -24,12 +24,35 @@ eprosima::fastrtps::Duration_t duration(double s) {
 }
 }  // namespace
 
+double news_age_s(const WalkerView& v) {
+  if (v.status && v.status->last_sample_age_s() >= 0.0) return v.status->last_sample_age_s() + v.since_status_s;
+  if (v.since_footfall_s < 0.0) return v.since_status_s;
+  if (v.since_status_s < 0.0) return v.since_footfall_s;
+  return std::min(v.since_footfall_s, v.since_status_s);
+}
+
+std::string current_context(const WalkerView& v) {
+  if (v.status && !v.status->env_context().to_string().empty()) return v.status->env_context().to_string();
+  return v.last_footfall ? v.last_footfall->env_context().to_string() : "";
+}
+
+bool context_is_automatic(const WalkerView& v) {
+  if (v.status && !v.status->env_context().to_string().empty()) return v.status->context_automatic();
+  return v.last_footfall && v.last_footfall->context_automatic();
+}
+
+double distance_m(const WalkerView& v) {
+  if (v.last_footfall) return v.last_footfall->distance_m();
+  return v.status ? v.status->distance_m() : 0.0;
+}
+
 TeamWatcher::TeamWatcher(TeamWatcherOptions options) : options_(std::move(options)) {
   if (options_.issuer.empty()) options_.issuer = default_issuer();
   dds_ = std::make_unique<DdsParticipant>(options_.dds, "console");
   command_writer_ = dds_->writer(LiveTopic::commands);
   if (options_.subscribe) {
-    footfall_listener_ = std::make_unique<TakingListener<Footfall>>([this](const Footfall& f) { on_footfall(f); });
+    footfall_listener_ = std::make_unique<TakingListener<Footfall>>(
+        TakingListener<Footfall>::WithInfo([this](const Footfall& f, const fdds::SampleInfo& i) { on_footfall(f, i); }));
     status_listener_ = std::make_unique<TakingListener<WalkerStatus>>([this](const WalkerStatus& st) { on_status(st); });
     dds_->reader(LiveTopic::footfalls, footfall_listener_.get());
     dds_->reader(LiveTopic::status, status_listener_.get());
@@ -50,14 +73,16 @@ TeamWatcher::Walker& TeamWatcher::walker(const std::string& name) {
   return it->second;
 }
 
-void TeamWatcher::on_footfall(const Footfall& f) {
+void TeamWatcher::on_footfall(const Footfall& f, const fdds::SampleInfo& info) {
   std::lock_guard<std::mutex> lock(mutex_);
   Walker& w = walker(f.walker().to_string());
   w.footfall_at = Clock::now();
   auto& v = w.footfalls;
   if (v.empty() || f.step() > v.back().step()) {
     v.push_back(f);  // the usual case: in order
+    w.footfall_unix_s = static_cast<double>(info.source_timestamp.to_ns()) * 1e-9;
   } else {
+    ++w.revision;
     // A late or repeated one (history after a reconnect): in its place, once; the newer copy
     // wins, so a node restarted from step 1 replaces its old track rather than mixing in.
     auto it = std::lower_bound(v.begin(), v.end(), f.step(), [](const Footfall& a, std::uint64_t s) { return a.step() < s; });
@@ -79,6 +104,19 @@ void TeamWatcher::on_status(const WalkerStatus& s) {
 }
 
 std::vector<WalkerView> TeamWatcher::snapshot(bool with_footfalls) const {
+  return views([with_footfalls](const std::string&, const Walker& w) { return with_footfalls ? 0 : w.footfalls.size(); });
+}
+
+std::vector<WalkerView> TeamWatcher::snapshot_since(const std::map<std::string, TrackCursor>& known) const {
+  return views([&known](const std::string& name, const Walker& w) -> std::size_t {
+    const auto it = known.find(name);
+    if (it == known.end() || it->second.revision != w.revision) return 0;
+    return std::min(it->second.count, w.footfalls.size());
+  });
+}
+
+std::vector<WalkerView> TeamWatcher::views(
+    const std::function<std::size_t(const std::string&, const Walker&)>& from) const {
   std::vector<WalkerView> out;
   const auto now = Clock::now();
   auto since = [now](const std::optional<Clock::time_point>& t) {
@@ -91,8 +129,11 @@ std::vector<WalkerView> TeamWatcher::snapshot(bool with_footfalls) const {
       WalkerView& v = out[w.order];
       v.name = name;
       v.color = TrackColor::palette(w.order);
-      if (with_footfalls) v.footfalls = w.footfalls;
+      v.first_footfall = from(name, w);
+      v.footfalls.assign(w.footfalls.begin() + static_cast<std::ptrdiff_t>(v.first_footfall), w.footfalls.end());
       v.footfall_count = w.footfalls.size();
+      v.track_revision = w.revision;
+      v.footfall_unix_s = w.footfall_unix_s;
       if (!w.footfalls.empty()) v.last_footfall = w.footfalls.back();
       v.status = w.status;
       v.since_footfall_s = since(w.footfall_at);

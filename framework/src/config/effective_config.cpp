@@ -450,6 +450,27 @@ void write_run_config(TreeWriter& w, const RunConfig& c) {
     w.end_map();
   }
   w.end_list();
+  w.key("map_overlay");
+  if (c.live.map_overlay) {
+    const MapOverlayConfig& m = *c.live.map_overlay;
+    w.begin_map();
+    w.key("image");
+    w.text(m.image);
+    w.key("south_west");
+    w.begin_list(true);
+    w.number(m.south_west.lat_deg);
+    w.number(m.south_west.lon_deg);
+    w.end_list();
+    w.key("north_east");
+    w.begin_list(true);
+    w.number(m.north_east.lat_deg);
+    w.number(m.north_east.lon_deg);
+    w.end_list();
+    w.end_map();
+  } else {
+    w.null();
+    w.comment("none: the browser console draws a metric grid only");
+  }
   w.end_map();
   w.end_map();
 }

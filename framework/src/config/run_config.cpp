@@ -1,6 +1,8 @@
 #include "pdrnav/config/run_config.hpp"
+
 #include "pdrnav/config/site_config.hpp"
 
+#include <filesystem>
 #include <limits>
 #include <numbers>
 
@@ -104,6 +106,27 @@ void read_contexts(const ConfigNode& n, const std::optional<ConfigNode>& aiding,
 }  // namespace
 
 void read_live(const ConfigNode& n, LiveConfig& l) {
+  if (auto m = n.find_child("map_overlay")) {
+    if (!m->is_map()) m->fail("", "expected a mapping with image, south_west and north_east");
+    MapOverlayConfig o;
+    o.image = m->required_text("image");
+    if (o.image.empty()) m->fail("image", "names the overlay's image file");
+    const std::filesystem::path image(o.image);
+    if (image.is_relative() && !n.file().empty())
+      o.image = (std::filesystem::path(n.file()).parent_path() / image).lexically_normal().string();
+    auto corner = [&m](const char* key) {
+      const std::vector<double> v = m->numbers(key, 2);
+      if (!(v[0] >= -90.0 && v[0] <= 90.0 && v[1] >= -180.0 && v[1] <= 180.0))
+        m->fail(key, "expected [lat_deg, lon_deg] with lat in [-90, 90] and lon in [-180, 180]");
+      return geo::GeodeticPoint{v[0], v[1], 0.0};
+    };
+    o.south_west = corner("south_west");
+    o.north_east = corner("north_east");
+    if (!(o.north_east.lat_deg > o.south_west.lat_deg && o.north_east.lon_deg > o.south_west.lon_deg))
+      m->fail("north_east", "must be north and east of south_west");
+    m->reject_unknown_keys();
+    l.map_overlay = o;
+  }
   l.status_period_s = n.number("status_period_s", l.status_period_s, 0.05, 3600.0);
   l.silent_after_s = n.number("silent_after_s", l.silent_after_s, 0.1, 3600.0);
   if (auto walkers = n.find_child("walkers")) {
@@ -158,7 +181,11 @@ RunConfig run_config_from(const ConfigNode& root) {
     const std::vector<std::string> all = c.aiding->child("instances").keys();
     for (const auto& context : ContextManager(c.contexts).contexts()) c.contexts.active[context] = all;
   }
-  if (auto live = root.find_child("live")) read_live(*live, c.live);
+  if (auto live = root.find_child("live")) {
+    read_live(*live, c.live);
+    if (c.live.map_overlay && !c.origin)
+      live->fail("map_overlay", "needs the deployment's origin (lat_deg, lon_deg): the map is the ENU frame around it");
+  }
   root.reject_unknown_keys();
   return c;
 }

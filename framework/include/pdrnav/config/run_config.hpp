@@ -20,6 +20,12 @@ struct LiveWalkerConfig {
   std::string name;    // the walker id on the network (ImuBatch.walker)
   std::string sensor;  // its unit's profile (ranges, mount yaw); "" = input.sensor
 };
+// An image under the browser console's tracks (a floor plan, an orthophoto), placed by its
+// south-west and north-east corners (north up; the image is not rotated).
+struct MapOverlayConfig {
+  std::string image;  // path; relative paths are from the config file's folder
+  geo::GeodeticPoint south_west, north_east;
+};
 struct LiveConfig {
   // Walkers created at start (their plugins loaded before any network thread runs); others
   // are created when their first batch arrives.
@@ -27,6 +33,8 @@ struct LiveConfig {
   double status_period_s = 1.0;  // WalkerStatus publication period
   // A walker whose unit sent nothing for this long is shown as silent (console, status).
   double silent_after_s = 3.0;
+  // live.map_overlay: needs the deployment's origin (the map is the ENU frame around it).
+  std::optional<MapOverlayConfig> map_overlay;
 };
 
 struct RunConfig {

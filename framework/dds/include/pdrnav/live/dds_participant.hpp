@@ -75,16 +75,20 @@ bool write_sample(fdds::DataWriter* w, const T& sample) {
 template <class T>
 class TakingListener : public fdds::DataReaderListener {
  public:
-  explicit TakingListener(std::function<void(const T&)> on_sample) : on_sample_(std::move(on_sample)) {}
+  using WithInfo = std::function<void(const T&, const fdds::SampleInfo&)>;
+  explicit TakingListener(std::function<void(const T&)> on_sample)
+      : on_sample_([f = std::move(on_sample)](const T& s, const fdds::SampleInfo&) { f(s); }) {}
+  // With the sample's info (e.g. its source timestamp: when the writer wrote it).
+  explicit TakingListener(WithInfo on_sample) : on_sample_(std::move(on_sample)) {}
   void on_data_available(fdds::DataReader* reader) override {
     T sample;
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK)
-      if (info.valid_data) on_sample_(sample);
+      if (info.valid_data) on_sample_(sample, info);
   }
 
  private:
-  std::function<void(const T&)> on_sample_;
+  WithInfo on_sample_;
 };
 
 // Waits up to timeout_s until `w` has at least one matched reader; false if none came.

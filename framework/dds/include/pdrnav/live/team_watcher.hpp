@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -30,13 +31,26 @@ struct WalkerView {
   std::string name;
   TrackColor color;                    // TrackColor::palette(i), i = order of appearance
   std::vector<Footfall> footfalls;     // by step, each step once; empty unless snapshot(true)
-  std::size_t footfall_count = 0;      // always set
+  std::size_t first_footfall = 0;      // index in the whole track of footfalls[0] (snapshot_since)
+  std::size_t footfall_count = 0;      // always set: the whole track's
+  std::uint64_t track_revision = 0;    // +1 whenever the track changed other than by appending
+  double footfall_unix_s = -1.0;       // when the node wrote the last footfall (DDS source time)
   std::optional<Footfall> last_footfall;
   std::optional<WalkerStatus> status;  // the last one
   double since_footfall_s = -1.0;      // console wall time since it arrived; -1 never
   double since_status_s = -1.0;
   bool silent = false;
 };
+
+// What both consoles show of a walker.
+// How old its news is: since its unit's last sample (the node's status says when), else
+// since the last message of any kind; -1 if none.
+double news_age_s(const WalkerView& v);
+// The context now (the status knows it; a footfall only at its time), and whether the
+// classifier chose it (else commanded or fixed).
+std::string current_context(const WalkerView& v);
+bool context_is_automatic(const WalkerView& v);
+double distance_m(const WalkerView& v);
 
 class TeamWatcher {
  public:
@@ -49,6 +63,14 @@ class TeamWatcher {
   // Walkers in order of appearance. with_footfalls = false leaves out the tracks (a status
   // line needs only the last footfall; copying 20000 a second per walker is waste).
   std::vector<WalkerView> snapshot(bool with_footfalls = true) const;
+  // What a consumer that already holds part of every track needs (a browser feed): each
+  // walker's footfalls from index `known[name].count` on, or its whole track (first_footfall
+  // 0) if the track's revision is not `known[name].revision` (it changed under the consumer).
+  struct TrackCursor {
+    std::size_t count = 0;
+    std::uint64_t revision = 0;
+  };
+  std::vector<WalkerView> snapshot_since(const std::map<std::string, TrackCursor>& known) const;
   // +1 at every new footfall or status: cheap "has anything changed" for periodic exports.
   std::uint64_t version() const { return version_.load(); }
 
@@ -72,10 +94,13 @@ class TeamWatcher {
     std::vector<Footfall> footfalls;
     std::optional<WalkerStatus> status;
     std::optional<Clock::time_point> footfall_at, status_at;
+    std::uint64_t revision = 0;
+    double footfall_unix_s = -1.0;
   };
+  std::vector<WalkerView> views(const std::function<std::size_t(const std::string&, const Walker&)>& from) const;
 
   Walker& walker(const std::string& name);  // mutex_ held
-  void on_footfall(const Footfall& f);
+  void on_footfall(const Footfall& f, const fdds::SampleInfo& info);
   void on_status(const WalkerStatus& s);
 
   TeamWatcherOptions options_;
