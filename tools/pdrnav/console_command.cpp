@@ -60,10 +60,11 @@ web::WebConsoleOptions web_options(const ConsoleOptions& o, const std::optional<
   if (deployment) {
     for (const auto& [context, instances] : deployment->contexts.active)
       if (std::find(w.contexts.begin(), w.contexts.end(), context) == w.contexts.end()) w.contexts.push_back(context);
-    if (const auto& m = deployment->live.map_overlay) {
-      if (!origin) throw CLI::ValidationError("--config", "live.map_overlay needs an origin");
-      w.overlay = web::overlay_in_frame(m->image, m->south_west, m->north_east, *origin);
-    }
+    // Placed around the deployment's own origin (the config loader requires one with an
+    // overlay): the nodes' ENU frame, whatever --origin says for the exports.
+    if (const auto& m = deployment->live.map_overlay)
+      w.overlay = web::overlay_in_frame(m->image, m->south_west, m->north_east,
+                                        geo::LocalGeodeticFrame(*deployment->origin));
   }
   return w;
 }
@@ -260,9 +261,11 @@ void add_console_command(CLI::App& app) {
       } catch (const std::runtime_error& e) {
         throw CLI::ValidationError("--http", e.what());
       }
-      // First line, flushed: scripts and tests read the address (with its port) from here.
-      std::printf("pdrnav console: %s\n", page->url().c_str());
-      std::fflush(stdout);
+      // First line, flushed: scripts and tests read the address (with its port) from here;
+      // on stderr with --json, whose stdout is one JSON document.
+      std::FILE* to = opt->json ? stderr : stdout;
+      std::fprintf(to, "pdrnav console: %s\n", page->url().c_str());
+      std::fflush(to);
     }
 
     using Clock = std::chrono::steady_clock;

@@ -251,11 +251,16 @@
         lx = x;
         ly = y;
       }
+      c.lineCap = 'round';
+      c.lineJoin = 'round';
+      // A thin dark casing first: the palette's yellow (and the grey of a silent walker)
+      // would vanish on the light grid or a pale site plan without it.
+      c.strokeStyle = 'rgba(0,0,0,0.45)';
+      c.lineWidth = 4.5;
+      c.stroke();
       c.strokeStyle = t.color;
       c.globalAlpha = 0.9;
       c.lineWidth = 3;
-      c.lineCap = 'round';
-      c.lineJoin = 'round';
       c.stroke();
       c.globalAlpha = 1;
     }
