@@ -3,6 +3,7 @@
 // The page itself is tested in a real browser (tests/browser/console_test.mjs).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -373,6 +374,41 @@ TEST_F(WebConsoleTest, TheDeploymentsOverlayIsServedInTheMapsFrame) {
         "lat in [-90, 90]");
   fails("version: 1\norigin: {lat_deg: 1, lon_deg: 2}\nlive:\n  map_overlay: {south_west: [1, 2], north_east: [2, 3]}\n",
         "image");
+}
+
+// The command line: off loopback a token always; a bad address is one usage line.
+TEST_F(WebConsoleTest, OffLoopbackTheConsoleMakesUpATokenAndPrintsTheAddressFirst) {
+  start_domain(130);
+  const CliRun open = run_cli("console --http 0.0.0.0:0 --duration 1 --no-progress --domain 130 --loopback",
+                              path("console.err"));
+  ASSERT_EQ(open.status, 0) << open.output;
+  const std::string first = open.output.substr(0, open.output.find('\n'));
+  ASSERT_EQ(first.rfind("pdrnav console: http://HOST:", 0), 0u) << first;
+  const auto token = first.find("/?token=");
+  ASSERT_NE(token, std::string::npos) << first;
+  EXPECT_EQ(first.size() - token - 8, 32u) << first;
+
+  // With --json, stdout is the JSON document alone; the address goes to stderr.
+  const CliRun json = run_cli("console --http 127.0.0.1:0 --json --duration 1 --domain 130 --loopback", path("json.err"));
+  ASSERT_EQ(json.status, 0) << json.output;
+  EXPECT_EQ(json.output.rfind("{", 0), 0u) << json.output.substr(0, 200);
+  std::ifstream err(path("json.err"));
+  std::string line;
+  std::getline(err, line);
+  EXPECT_EQ(line.rfind("pdrnav console: http://127.0.0.1:", 0), 0u) << line;
+
+  for (const char* bad : {"--http 127.0.0.1:http", "--http 127.0.0.1:70000", "--http-token abc"}) {
+    const CliRun r = run_cli(std::string("console ") + bad + " --duration 1 --domain 130 --loopback");
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << bad << ": " << r.output;
+    EXPECT_NE(r.output.find("usage error"), std::string::npos) << r.output;
+  }
+  // An address of no interface here, and a missing Leaflet: a one-line error, exit 2.
+  for (const char* bad : {"--http 203.0.113.7:8080", "--http 127.0.0.1:0 --leaflet-dir /nonexistent"}) {
+    const CliRun r = run_cli(std::string("console ") + bad + " --duration 1 --domain 130 --loopback");
+    EXPECT_NE(r.status, 0) << bad;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << bad << ": " << r.output;
+  }
 }
 
 }  // namespace
