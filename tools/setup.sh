@@ -64,7 +64,11 @@ case "$mode" in
     ;;
   test)
     # puppeteer-core at the version in package-lock.json; it never downloads a browser.
-    (cd tests/browser && PUPPETEER_SKIP_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error)
+    if ! (cd tests/browser && PUPPETEER_SKIP_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error); then
+      echo "setup: npm ci failed: the browser tests need puppeteer-core from the npm registry; behind a" \
+        "TLS-intercepting proxy give npm its CA: NODE_EXTRA_CA_CERTS=/path/ca.crt bash tools/setup.sh test" >&2
+      exit 1
+    fi
     ctest --preset release -j "$jobs"
     # The same suite under ASan (with LeakSanitizer) and UBSan; any report fails its test
     # (the asan test preset sets ASAN_OPTIONS/UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1).
