@@ -371,7 +371,7 @@ TEST_F(WebConsoleTest, TheDeploymentsOverlayIsServedInTheMapsFrame) {
         "north and east of south_west");
   fails("version: 1\norigin: {lat_deg: 1, lon_deg: 2}\nlive:\n  map_overlay: {image: p.png, south_west: [91, 2], "
         "north_east: [92, 3]}\n",
-        "lat in [-90, 90]");
+        "latitude must be in [-90, 90]");
   fails("version: 1\norigin: {lat_deg: 1, lon_deg: 2}\nlive:\n  map_overlay: {south_west: [1, 2], north_east: [2, 3]}\n",
         "image");
 }

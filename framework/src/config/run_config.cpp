@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 
 namespace pdrnav {
 
@@ -116,9 +117,13 @@ void read_live(const ConfigNode& n, LiveConfig& l) {
       o.image = (std::filesystem::path(n.file()).parent_path() / image).lexically_normal().string();
     auto corner = [&m](const char* key) {
       const std::vector<double> v = m->numbers(key, 2);
-      if (!(v[0] >= -90.0 && v[0] <= 90.0 && v[1] >= -180.0 && v[1] <= 180.0))
-        m->fail(key, "expected [lat_deg, lon_deg] with lat in [-90, 90] and lon in [-180, 180]");
-      return geo::GeodeticPoint{v[0], v[1], 0.0};
+      const geo::GeodeticPoint p{v[0], v[1], 0.0};
+      try {
+        geo::validate_geodetic_point(p);
+      } catch (const std::invalid_argument& e) {
+        m->fail(key, std::string("expected [lat_deg, lon_deg]: ") + e.what());
+      }
+      return p;
     };
     o.south_west = corner("south_west");
     o.north_east = corner("north_east");
