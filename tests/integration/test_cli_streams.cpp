@@ -147,6 +147,23 @@ TEST_F(CliStreams, ConvertReadsStdinButCannotRepeatIt) {
   EXPECT_NE(repeat.output.find("--repeat: needs a file: stdin can be read only once"), std::string::npos) << repeat.output;
 }
 
+// `--output -` is stdout (it used to make a file named "-"), with the summary on stderr so
+// that the stream is the CSV alone, byte for byte the file's.
+TEST_F(CliStreams, ConvertWritesStdoutWithTheSummaryOnStderr) {
+  const CliRun file = shell(q(kCli) + " convert --input " + q(kWalk32) + " --sensor lord-3dm-gx5-25 --output " + q(path("a.csv")));
+  ASSERT_EQ(file.status, 0) << file.output;
+  const CliRun out = shell("cd " + q(path("")) + " && " + q(kCli) + " convert --input " + q(kWalk32) +
+                           " --sensor lord-3dm-gx5-25 --output - 2>" + q(path("err.txt")) + " >" + q(path("b.csv")));
+  ASSERT_EQ(out.status, 0) << out.output << file_bytes(path("err.txt"));
+  EXPECT_EQ(file_bytes(path("b.csv")), file_bytes(path("a.csv")));
+  EXPECT_NE(file_bytes(path("err.txt")).find("wrote -: 14601 samples"), std::string::npos) << file_bytes(path("err.txt"));
+  EXPECT_FALSE(fs::exists(path("-")));
+  // A stdout that cannot be written is an error, not exit 0.
+  const CliRun full = shell(q(kCli) + " convert --input " + q(kWalk32) + " --sensor lord-3dm-gx5-25 --output - >/dev/full");
+  EXPECT_EQ(full.status, 1) << full.output;
+  EXPECT_NE(full.output.find("-: write failed"), std::string::npos) << full.output;
+}
+
 TEST_F(CliStreams, HelpSaysStdinAndThatRowsAreFlushedAtEveryFootfall) {
   const CliRun run = shell(q(kCli) + " run --help");
   EXPECT_NE(run.output.find("'-' = stdin"), std::string::npos) << run.output;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <tinyxml2.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -125,6 +126,34 @@ TEST(MapExporters, TextFromATrackNeverBreaksTheDocument) {
   EXPECT_EQ(json.find('\xff'), std::string::npos);
   EXPECT_NE(json.find("a<b>&\\\"c\\\""), std::string::npos) << json;
   EXPECT_NE(json.find("[6.500000000,46.500100000,0.0000]"), std::string::npos) << json;
+}
+
+// RFC 7946 3.1.9: a track over the antimeridian is cut in two parts that meet at +-180 deg,
+// not drawn as a line around the world; the footfall points stay as they are.
+TEST(MapExporters, ATrackOverTheAntimeridianIsCutInTwoLines) {
+  GeodeticTrack t;
+  t.name = "taveuni";
+  // Eastward over 180 deg at 16.8 S (Taveuni, Fiji), 1 m of latitude change per step.
+  t.footfalls = {{0, 0.0, {-16.80000, 179.99998, 10.0}, 90.0, "pdr", ""},
+                 {1, 1.0, {-16.80001, 179.99999, 10.0}, 90.0, "pdr", ""},
+                 {2, 2.0, {-16.80002, -179.99999, 12.0}, 90.0, "pdr", ""},
+                 {3, 3.0, {-16.80003, -179.99998, 12.0}, 90.0, "pdr", ""}};
+  const std::string json = GeoJsonTrackExporter().document({t});
+  EXPECT_NE(json.find("\"type\":\"MultiLineString\""), std::string::npos) << json;
+  // The cut is half way between footfalls 1 and 2, in latitude and height too.
+  EXPECT_NE(json.find("[179.999990000,-16.800010000,10.0000],[180.000000000,-16.800015000,11.0000]],"
+                      "[[-180.000000000,-16.800015000,11.0000],[-179.999990000,-16.800020000,12.0000]"),
+            std::string::npos)
+      << json;
+  EXPECT_NE(json.find("\"type\":\"Point\",\"coordinates\":[-179.999990000,-16.800020000,12.0000]"), std::string::npos);
+  // Westward the other way round; a track that does not cross stays one LineString.
+  std::reverse(t.footfalls.begin(), t.footfalls.end());
+  const std::string west = GeoJsonTrackExporter().document({t});
+  EXPECT_NE(west.find("[-180.000000000,-16.800015000,11.0000]],[[180.000000000,-16.800015000,11.0000]"),
+            std::string::npos)
+      << west;
+  t.footfalls.resize(2);
+  EXPECT_NE(GeoJsonTrackExporter().document({t}).find("\"type\":\"LineString\""), std::string::npos);
 }
 
 }  // namespace

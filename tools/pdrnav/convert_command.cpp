@@ -25,7 +25,9 @@ void add_convert_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("convert", "Convert an IMU log to canonical CSV (s, rad/s, m/s^2, uT, body FLU)");
   cmd->add_option("--input", opt->input, "IMU log (.csv or .csv.gz; '-' = stdin)")->required();
   cmd->add_option("--sensor", opt->sensor, "Sensor profile name or path (default: canonical input)");
-  cmd->add_option("--output", opt->output, "Canonical CSV to write (overwritten if it exists)")->required();
+  cmd->add_option("--output", opt->output,
+                  "Canonical CSV to write ('-' = stdout; the summary line then goes to stderr); overwritten if it exists")
+      ->required();
   cmd->add_option("--repeat", opt->repeat, "Write the log this many times back to back, times continuing")
       ->check(CLI::Range(1, 100000));
   cmd->add_flag("--no-progress", opt->no_progress, "Never draw the progress bar");
@@ -57,7 +59,9 @@ void add_convert_command(CLI::App& app) {
     }
     out->close();
     bar.done();
-    std::printf("wrote %s: %llu samples, %.1f s\n", opt->output.c_str(), static_cast<unsigned long long>(rows), offset);
+    // Not onto the CSV when that is stdout.
+    std::fprintf(opt->output == "-" ? stderr : stdout, "wrote %s: %llu samples, %.1f s\n", opt->output.c_str(),
+                 static_cast<unsigned long long>(rows), offset);
   });
 }
 

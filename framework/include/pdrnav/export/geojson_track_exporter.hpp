@@ -1,7 +1,7 @@
 #pragma once
 // GeoJSON (RFC 7946: WGS84, positions [lon, lat, alt]): one FeatureCollection with, per track,
 // a LineString feature (name, kind "track", footfalls, start/end times, simplestyle "stroke"
-// colour) and a Point feature per footfall (name, kind "footfall", index, t, time,
+// colour; a MultiLineString cut at +-180 deg if the track crosses the antimeridian) and a Point feature per footfall (name, kind "footfall", index, t, time,
 // heading_deg, source, context, "marker-color"). One feature a line, so files diff well.
 #include <string>
 #include <vector>

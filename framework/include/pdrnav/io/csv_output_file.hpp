@@ -1,7 +1,7 @@
 #pragma once
 // An output CSV that people may read while it grows (tail -f) and that survives a later
-// error or a killed process: the header and every row are flushed as they are written
-// (durable: also fsync'ed), and close() (also on destruction) flushes the rest. Write
+// error or a killed process: the header and every row ended by end_row() are flushed as they
+// are written (durable: also fsync'ed), and close() (also on destruction) flushes the rest. Write
 // failures throw InputError naming the file. "-" writes to stdout through a PrivateStdout:
 // nothing else the process prints can land in the CSV.
 #include <cstddef>

@@ -1,25 +1,24 @@
 #pragma once
 // Writes canonical IMU CSV (t,gx,gy,gz,ax,ay,az[,mx,my,mz]; s, rad/s, m/s^2, uT, FLU), the
-// format every other log is converted to at the edge.
-#include <cstdio>
+// format every other log is converted to at the edge. "-" writes to stdout, kept free of
+// anything else the process prints (CsvOutputFile). Rows are not flushed one by one (a
+// converter writes hundreds of thousands a second): close() flushes them and reports a
+// failed write.
 #include <string>
 
 #include "pdrnav/core/imu_sample.hpp"
+#include "pdrnav/io/csv_output_file.hpp"
 
 namespace pdrnav {
 
 class ImuCsvWriter {
  public:
   ImuCsvWriter(const std::string& path, bool with_mag);
-  ~ImuCsvWriter();
-  ImuCsvWriter(const ImuCsvWriter&) = delete;
-  ImuCsvWriter& operator=(const ImuCsvWriter&) = delete;
   void write(const ImuSample& s);
-  void close();
+  void close() { file_.close(); }
 
  private:
-  std::string path_;
-  std::FILE* file_ = nullptr;
+  CsvOutputFile file_;
   bool with_mag_;
 };
 
