@@ -47,6 +47,8 @@ ground_truth         4096  truth_csv.dict
 track_file           4096  truth_csv.dict
 sim_truth            8192  truth_csv.dict
 plugin_output         800  -
+live_messages       20573  live_messages.dict
+console_command      2048  console_command.dict
 EOF
 }
 

@@ -21,7 +21,7 @@ add_custom_command(
   COMMENT "Embedding the browser console's page"
   VERBATIM)
 
-add_library(pdrnav_web STATIC src/team_feed.cpp src/web_console.cpp ${PDRNAV_PAGE_SOURCE})
+add_library(pdrnav_web STATIC src/console_command.cpp src/team_feed.cpp src/web_console.cpp ${PDRNAV_PAGE_SOURCE})
 add_library(pdrnav::web ALIAS pdrnav_web)
 target_include_directories(pdrnav_web PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

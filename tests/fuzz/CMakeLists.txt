@@ -20,3 +20,7 @@ foreach(source IN LISTS harnesses)
 endforeach()
 # The calibration file lives in the magnetometer module's library.
 target_link_libraries(fuzz_mag_calibration PRIVATE pdrnav::magnetometer)
+# The live layer's wire types and checks (Fast DDS), the browser console's parts (its POINTs
+# and its command parsing).
+target_link_libraries(fuzz_live_messages PRIVATE pdrnav::live pdrnav::web)
+target_link_libraries(fuzz_console_command PRIVATE pdrnav::web)

@@ -95,13 +95,16 @@ void add_command_command(CLI::App& app) {
       detail = opt->mark;
     } else if (opt->heading) {
       c.kind(live::CommandKind::SET_HEADING);
-      c.heading_rad(opt->heading_deg * std::numbers::pi / 180.0);
+      c.heading_rad(std::fmod(opt->heading_deg, 360.0) * std::numbers::pi / 180.0);  // 1e308 * pi overflows
       action = "heading";
       detail = number(opt->heading_deg) + " deg";
     } else {
       c.kind(live::CommandKind::RESET);
       action = "reset";
     }
+
+    if (const std::string problem = live::command_problem(c); !problem.empty())
+      throw CLI::ValidationError("command", problem);  // what every node would refuse
 
     live::TeamWatcherOptions wo;
     wo.dds = opt->dds;

@@ -11,7 +11,7 @@
 #include <fastdds/dds/log/StdoutErrConsumer.hpp>
 
 #include "pdrnav/common/error.hpp"
-#include "pdrnav/live/idl/pdrnav_livePubSubTypes.h"
+#include "pdrnav/live/wire_types.hpp"
 
 namespace pdrnav::live {
 
@@ -121,10 +121,10 @@ DdsParticipant::DdsParticipant(const DdsOptions& o, const std::string& role) : d
                       profile + "'" + (o.secure ? " (check the PKI files, the permissions' dates and subject)" : ""));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  topics_[0] = make_topic<ImuBatchPubSubType>(participant_, LiveTopic::imu);
-  topics_[1] = make_topic<FootfallPubSubType>(participant_, LiveTopic::footfalls);
-  topics_[2] = make_topic<WalkerStatusPubSubType>(participant_, LiveTopic::status);
-  topics_[3] = make_topic<CommandPubSubType>(participant_, LiveTopic::commands);
+  topics_[0] = make_topic<ImuBatchWireType>(participant_, LiveTopic::imu);
+  topics_[1] = make_topic<FootfallWireType>(participant_, LiveTopic::footfalls);
+  topics_[2] = make_topic<WalkerStatusWireType>(participant_, LiveTopic::status);
+  topics_[3] = make_topic<CommandWireType>(participant_, LiveTopic::commands);
   for (auto* t : topics_)
     if (!t) throw ConfigError("DDS: could not create the pdrnav topics on domain " + std::to_string(o.domain));
 }

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "pdrnav/common/error.hpp"
+#include "pdrnav/common/printable.hpp"
 #include "pdrnav/io/sensor_profile_locator.hpp"
 #include "pdrnav/io/track_csv_writer.hpp"
 #include "pdrnav/live/live_messages.hpp"
@@ -217,8 +218,18 @@ void LiveNode::on_command(const Command& c) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (stopped_) return;
   const std::string target = c.walker().to_string();
+  // Any participant of the domain may send one: checked like a batch, refused in the log.
+  const std::string problem = command_problem(c);
+  auto refuse = [&c, this](Walker& w, const std::string& why) {
+    warn(w, "command " + std::to_string(c.id()) + " from '" + printable(c.issuer().to_string(), kMaxWalkerName) +
+                "' refused: " + why);
+  };
   for (auto& [name, w] : walkers_) {
     if (target != "*" && target != name) continue;
+    if (!problem.empty()) {
+      refuse(*w, problem);
+      continue;
+    }
     try {
       switch (c.kind()) {
         case CommandKind::SET_CONTEXT: w->nav->request_context(c.text().to_string()); break;
@@ -227,7 +238,7 @@ void LiveNode::on_command(const Command& c) {
         case CommandKind::RESET: w->nav->reset(); break;
       }
     } catch (const std::exception& e) {
-      warn(*w, "command " + std::to_string(c.id()) + " from '" + c.issuer().to_string() + "' refused: " + e.what());
+      refuse(*w, e.what());
     }
   }
 }

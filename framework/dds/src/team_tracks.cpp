@@ -7,8 +7,11 @@
 namespace pdrnav::live {
 
 double compass_deg(double heading_rad) {
-  const double d = std::fmod(heading_rad * 180.0 / std::numbers::pi, 360.0);
-  return d < 0.0 ? d + 360.0 : d;
+  // Within a turn first (exact, and a no-op on a real heading): heading_rad * 180 overflows
+  // to inf beyond 1e306, and a footfall off the wire may say anything.
+  const double d = std::fmod(std::fmod(heading_rad, 2.0 * std::numbers::pi) * 180.0 / std::numbers::pi, 360.0);
+  const double c = d < 0.0 ? d + 360.0 : d;
+  return c >= 360.0 ? 0.0 : c;  // -1e-20 + 360 rounds to 360
 }
 
 std::vector<GeodeticTrack> geodetic_tracks(const std::vector<WalkerView>& walkers,

@@ -7,6 +7,8 @@
 
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include "pdrnav/live/live_messages.hpp"
+
 namespace pdrnav::live {
 
 namespace {
@@ -46,6 +48,21 @@ double distance_m(const WalkerView& v) {
   return v.status ? v.status->distance_m() : 0.0;
 }
 
+bool merge_footfall(std::vector<Footfall>& track, const Footfall& f) {
+  if (track.empty() || f.step() > track.back().step()) {
+    track.push_back(f);
+    return true;
+  }
+  auto it = std::lower_bound(track.begin(), track.end(), f.step(),
+                             [](const Footfall& a, std::uint64_t s) { return a.step() < s; });
+  if (it != track.end() && it->step() == f.step()) {
+    *it = f;
+  } else {
+    track.insert(it, f);
+  }
+  return false;
+}
+
 TeamWatcher::TeamWatcher(TeamWatcherOptions options) : options_(std::move(options)) {
   if (options_.issuer.empty()) options_.issuer = default_issuer();
   dds_ = std::make_unique<DdsParticipant>(options_.dds, "console");
@@ -74,30 +91,24 @@ TeamWatcher::Walker& TeamWatcher::walker(const std::string& name) {
 }
 
 void TeamWatcher::on_footfall(const Footfall& f, const fdds::SampleInfo& info) {
+  const std::string name = f.walker().to_string();
+  if (!walker_name_problem(name).empty()) return;  // no node sends it: not a walker to show
   std::lock_guard<std::mutex> lock(mutex_);
-  Walker& w = walker(f.walker().to_string());
+  Walker& w = walker(name);
   w.footfall_at = Clock::now();
-  auto& v = w.footfalls;
-  if (v.empty() || f.step() > v.back().step()) {
-    v.push_back(f);  // the usual case: in order
+  if (merge_footfall(w.footfalls, f)) {
     w.footfall_unix_s = static_cast<double>(info.source_timestamp.to_ns()) * 1e-9;
   } else {
-    ++w.revision;
-    // A late or repeated one (history after a reconnect): in its place, once; the newer copy
-    // wins, so a node restarted from step 1 replaces its old track rather than mixing in.
-    auto it = std::lower_bound(v.begin(), v.end(), f.step(), [](const Footfall& a, std::uint64_t s) { return a.step() < s; });
-    if (it != v.end() && it->step() == f.step()) {
-      *it = f;
-    } else {
-      v.insert(it, f);
-    }
+    ++w.revision;  // a late or repeated one (history after a reconnect)
   }
   ++version_;
 }
 
 void TeamWatcher::on_status(const WalkerStatus& s) {
+  const std::string name = s.walker().to_string();
+  if (!walker_name_problem(name).empty()) return;
   std::lock_guard<std::mutex> lock(mutex_);
-  Walker& w = walker(s.walker().to_string());
+  Walker& w = walker(name);
   w.status = s;
   w.status_at = Clock::now();
   ++version_;

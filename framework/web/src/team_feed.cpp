@@ -10,17 +10,6 @@ namespace pdrnav::web {
 
 namespace {
 
-// POINT: [step, x, y, z, heading_deg, sigma_horizontal_m, t]; mm and 0.1 deg are finer than
-// any pixel, and keep a 20,000-footfall track under 1 MB.
-void append_point(std::string& out, const live::Footfall& f) {
-  char buf[160];
-  const int n = std::snprintf(buf, sizeof buf, "[%llu,%.3f,%.3f,%.3f,%.1f,%.3f,%.3f]",
-                              static_cast<unsigned long long>(f.step()), f.x(), f.y(), f.z(),
-                              live::compass_deg(f.heading_rad()), f.sigma_horizontal_m(), f.t());
-  if (!out.empty()) out += ',';
-  out.append(buf, static_cast<std::size_t>(std::max(0, std::min<int>(n, sizeof buf - 1))));
-}
-
 // A number, or null where NaN/inf would make invalid JSON.
 void number_or_null(JsonWriter& w, const char* key, bool have, double v) {
   w.key(key);
@@ -65,6 +54,30 @@ std::string sse(const char* event, const std::string& data) {
 }
 
 }  // namespace
+
+bool append_point(std::string& out, const live::Footfall& f) {
+  const double heading_deg = live::compass_deg(f.heading_rad());
+  for (const double v : {f.x(), f.y(), f.z(), heading_deg, f.sigma_horizontal_m(), f.t()})
+    if (!std::isfinite(v)) return false;
+  const auto print = [&](char* buf, std::size_t size) {
+    return std::snprintf(buf, size, "[%llu,%.3f,%.3f,%.3f,%.1f,%.3f,%.3f]", static_cast<unsigned long long>(f.step()),
+                         f.x(), f.y(), f.z(), heading_deg, f.sigma_horizontal_m(), f.t());
+  };
+  char buf[160];
+  const int n = print(buf, sizeof buf);
+  if (n < 0) return false;
+  if (!out.empty()) out += ',';
+  const auto length = static_cast<std::size_t>(n);
+  if (length < sizeof buf) {
+    out.append(buf, length);
+  } else {  // %.3f of 1e300 is 300 digits: printed whole, not cut into invalid JSON
+    const std::size_t at = out.size();
+    out.resize(at + length + 1);
+    print(out.data() + at, length + 1);
+    out.resize(at + length);
+  }
+  return true;
+}
 
 TeamFeed::TeamFeed(double status_period_s, double batch_period_s, std::size_t ring_events)
     : status_period_s_(status_period_s),

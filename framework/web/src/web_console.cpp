@@ -1,12 +1,10 @@
 #include "pdrnav/web/web_console.hpp"
 
 #include <httplib.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <cmath>
+#include <cctype>
 #include <fstream>
-#include <numbers>
 #include <random>
 #include <set>
 #include <sstream>
@@ -16,9 +14,9 @@
 #include "pdrnav/export/geojson_track_exporter.hpp"
 #include "pdrnav/export/gpx_track_exporter.hpp"
 #include "pdrnav/export/kml_track_exporter.hpp"
-#include "pdrnav/live/live_messages.hpp"
 #include "pdrnav/live/team_tracks.hpp"
 #include "pdrnav/version.hpp"
+#include "pdrnav/web/console_command.hpp"
 #include "pdrnav_web_assets.hpp"
 
 namespace pdrnav::web {
@@ -61,61 +59,6 @@ std::vector<std::string> split_names(const std::string& list) {
   for (std::string name; std::getline(in, name, ',');)
     if (!name.empty()) names.push_back(name);
   return names;
-}
-
-// The page's JSON action as a Command (docs/console.md); throws std::invalid_argument saying
-// what is wrong with it.
-live::Command command_of(const std::string& body, const TeamFeed& feed) {
-  YAML::Node n;
-  try {
-    n = YAML::Load(body);  // JSON is YAML's flow style: yaml-cpp reads it
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(std::string("the body is not JSON: ") + e.what());
-  }
-  if (!n.IsMap()) throw std::invalid_argument("the body must be a JSON object");
-  if (!n["walker"] || !n["walker"].IsScalar()) throw std::invalid_argument("\"walker\" (a name or \"*\") is missing");
-  const std::string walker = n["walker"].as<std::string>();
-  if (walker != "*") {
-    const std::string problem = live::walker_name_problem(walker);
-    if (!problem.empty()) throw std::invalid_argument("walker: " + problem);
-  }
-  auto number = [](const YAML::Node& v, const char* what) {
-    double d = NAN;
-    if (v.IsScalar()) {
-      try {
-        d = v.as<double>();
-      } catch (const YAML::Exception&) {
-      }
-    }
-    if (!std::isfinite(d)) throw std::invalid_argument(std::string(what) + " must be a finite number");
-    return d;
-  };
-  live::Command c;
-  c.walker(walker);
-  if (n["context"]) {
-    const std::string context = n["context"].IsScalar() ? n["context"].as<std::string>() : "";
-    if (context.empty() || context.size() > live::kMaxWalkerName)
-      throw std::invalid_argument("context must be a context name or \"auto\" (1 to 64 characters)");
-    c.kind(live::CommandKind::SET_CONTEXT);
-    c.text(context);
-  } else if (n["mark"]) {
-    const YAML::Node m = n["mark"];
-    if (!m.IsSequence() || m.size() < 2 || m.size() > 3)
-      throw std::invalid_argument("mark must be [x, y] or [x, y, z] (ENU m)");
-    c.kind(live::CommandKind::MARK_POSITION);
-    c.x(number(m[0], "mark x"));
-    c.y(number(m[1], "mark y"));
-    // No height given: where the walker is (a click on a plan says nothing about the floor).
-    c.z(m.size() == 3 ? number(m[2], "mark z") : (walker == "*" ? 0.0 : feed.last_z(walker).value_or(0.0)));
-  } else if (n["heading_deg"]) {
-    c.kind(live::CommandKind::SET_HEADING);
-    c.heading_rad(number(n["heading_deg"], "heading_deg") * std::numbers::pi / 180.0);
-  } else if (n["reset"]) {
-    c.kind(live::CommandKind::RESET);
-  } else {
-    throw std::invalid_argument("say what to do: context, mark, heading_deg or reset");
-  }
-  return c;
 }
 
 }  // namespace
@@ -287,7 +230,7 @@ void WebConsole::add_routes() {
   s.Post("/api/command", [this](const httplib::Request& req, httplib::Response& res) {
     live::Command c;
     try {
-      c = command_of(req.body, feed_);
+      c = console_command(req.body, [this](const std::string& walker) { return feed_.last_z(walker); });
     } catch (const std::invalid_argument& e) {
       return reply_error(res, 400, e.what());
     }

@@ -1,8 +1,10 @@
 #pragma once
 // Between the framework's types and the wire types of pdrnav_live.idl: a batch checked before
-// a sample of it reaches a core, a track point as a Footfall message.
+// a sample of it reaches a core, a command before a node applies it, a track point as a
+// Footfall message.
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "pdrnav/core/imu_sample.hpp"
@@ -23,8 +25,22 @@ struct BatchCheck {
 };
 BatchCheck check_batch(const ImuBatch& batch);
 
-// "" if the name can be a walker's, else why not.
+// "" if `text` is UTF-8 without control characters (C0, DEL, C1), else what is wrong ("not
+// UTF-8", "a control character"): names and contexts off the wire go into log lines,
+// terminals and pages.
+std::string text_problem(std::string_view text);
+
+// "" if the name can be a walker's, else why not: 1 to 64 bytes, text_problem's, not "*".
 std::string walker_name_problem(const std::string& name);
+
+// The largest |x|, |y|, |z| of a mark (ENU m from the walker's start): a local frame's worth.
+constexpr double kMaxMarkM = 1e7;
+
+// "" if a node can apply the command as it came off the wire, else why not: its walker "*"
+// or a name, a known kind, a context to set (text_problem's), finite numbers to mark (within
+// kMaxMarkM) or head by (one NaN would stay in the walker's track for good). The senders
+// (pdrnav command, the browser console) check with it too.
+std::string command_problem(const Command& c);
 
 struct FootfallContext {
   std::uint64_t step = 0;

@@ -52,6 +52,12 @@ std::string current_context(const WalkerView& v);
 bool context_is_automatic(const WalkerView& v);
 double distance_m(const WalkerView& v);
 
+// A footfall into a track kept by step, each step once (out of the watcher so it can be
+// tested on its own): appended if it is newer than the last (the usual case, and then true),
+// else in its place, once, the newer copy winning, so a node restarted from step 1 replaces
+// its old track rather than mixing in (false: the track changed other than by appending).
+bool merge_footfall(std::vector<Footfall>& track, const Footfall& f);
+
 class TeamWatcher {
  public:
   // Throws ConfigError as DdsParticipant does.

@@ -19,6 +19,13 @@
 
 namespace pdrnav::web {
 
+// A footfall as the page's POINT, [step, x, y, z, heading_deg, sigma_horizontal_m, t] (mm,
+// 0.1 deg: finer than any pixel, and a 20,000-footfall track stays under 1 MB), appended to
+// `out` after a comma unless `out` is empty. False, and nothing appended, for a footfall with
+// a value that is not finite: NaN is not JSON, and one would make the page drop every event
+// that holds it, its snapshots included. Public so a footfall off the wire can be fuzzed.
+bool append_point(std::string& out, const live::Footfall& f);
+
 class TeamFeed {
  public:
   // status_period_s: a status event at least this often (ages and silence move on their own).
