@@ -253,13 +253,13 @@ void PrintTo(const Case& c, std::ostream* os) { *os << c.mode; }
 
 const auto kCases = ::testing::Values(Case{"segfault", "crashed (Segmentation fault)"}, Case{"abort", "crashed (Aborted)"},
                                       Case{"exit", "exited with status 0"},
-                                      Case{"hang", "hung (no answer within 300 ms; killed)"});
+                                      Case{"hang", "hung (no answer within 1500 ms; killed)"});
 const auto kCaseName = [](const auto& info) { return std::string(info.param.mode); };
 
 class HostileClassifier : public ::testing::TestWithParam<Case> {};
 
 TEST_P(HostileClassifier, IsDisabledWithAWarningNamingItAndProposesNothing) {
-  auto l = load(hostile(GetParam().mode, "    timeout_ms: 300\n"));
+  auto l = load(hostile(GetParam().mode, "    timeout_ms: 1500\n"));
   auto* iso = dynamic_cast<IsolatedContextClassifier*>(l.classifier.get());
   ASSERT_NE(iso, nullptr);
   Inputs in;
@@ -286,7 +286,7 @@ INSTANTIATE_TEST_SUITE_P(Modes, HostileClassifier, kCases, kCaseName);
 class HostileClassifierInTheFusion : public ::testing::TestWithParam<Case> {};
 
 TEST_P(HostileClassifierInTheFusion, IsTakenOutOfTheRunAndEveryFootfallIsFused) {
-  auto l = load(hostile(GetParam().mode, "    timeout_ms: 300\n", 8));
+  auto l = load(hostile(GetParam().mode, "    timeout_ms: 1500\n", 8));
   // One in-process fixed-offset aid, active indoors only.
   const ConfigNode aiding = ConfigNode::parse("instances:\n  b:\n    type: fixed-offset\n", "aids.yaml");
   std::vector<std::string> warnings;
@@ -367,11 +367,13 @@ class HostileClassifierRun : public ClassifierIsolationCli, public ::testing::Wi
 TEST_P(HostileClassifierRun, LosesNoFootfallAndWarnsNamingTheClassifier) {
   const std::size_t expected = baseline_lines();
   ASSERT_GT(expected, 50u);
-  const std::string reason = std::string(GetParam().reason) == "hung (no answer within 300 ms; killed)"
-                                 ? "hung (no answer within 500 ms; killed)"
+  // Watchdogs with room for a loaded machine (500 ms once fired on a healthy answer, 2 cores
+  // loaded 4 deep).
+  const std::string reason = std::string(GetParam().reason) == "hung (no answer within 1500 ms; killed)"
+                                 ? "hung (no answer within 2000 ms; killed)"
                                  : GetParam().reason;
   const testing::CliRun r =
-      run(hostile(GetParam().mode, "    timeout_ms: 500\n", 20), (dir_ / "track.csv").string());
+      run(hostile(GetParam().mode, "    timeout_ms: 2000\n", 20), (dir_ / "track.csv").string());
   EXPECT_EQ(r.status, 0) << r.output;
   const auto track = file_lines("track.csv");
   EXPECT_EQ(track.size(), expected) << r.output;

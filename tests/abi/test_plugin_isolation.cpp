@@ -137,7 +137,7 @@ void PrintTo(const Case& c, std::ostream* os) { *os << c.behaviour; }
 class HostileInstance : public ::testing::TestWithParam<Case> {};
 
 TEST_P(HostileInstance, IsDisabledWithAReasonAndTheCallerGoesOn) {
-  auto l = load(hostile("evil", GetParam().behaviour, "      timeout_ms: 300\n"));
+  auto l = load(hostile("evil", GetParam().behaviour, "      timeout_ms: 1500\n"));  // room for a loaded machine
   ASSERT_EQ(l.aids.size(), 1u);
   auto* iso = dynamic_cast<IsolatedHeadingAid*>(l.aids[0].get());
   ASSERT_NE(iso, nullptr);
@@ -164,7 +164,7 @@ INSTANTIATE_TEST_SUITE_P(Behaviours, HostileInstance,
                          ::testing::Values(Case{"segfault", "crashed (Segmentation fault)"},
                                            Case{"abort", "crashed (Aborted)"}, Case{"exit", "exited with status 0"},
                                            Case{"sigkill", "crashed (Killed)"},
-                                           Case{"loop", "hung (no answer within 300 ms; killed)"}),
+                                           Case{"loop", "hung (no answer within 1500 ms; killed)"}),
                          [](const auto& info) { return std::string(info.param.behaviour); });
 
 TEST(PluginIsolation, ContractErrorsStayErrorsAndTheChildLives) {
@@ -322,7 +322,8 @@ class HostileRun : public IsolationCli, public ::testing::WithParamInterface<Cas
 TEST_P(HostileRun, LosesNoFootfallAndWarnsNamingTheInstance) {
   const std::size_t expected = baseline_lines();
   ASSERT_GT(expected, 50u);
-  const std::string instances = hostile("evil", GetParam().behaviour, "      timeout_ms: 500\n") +
+  // 2 s: a watchdog of 500 ms fired once on a healthy answer with the 2 cores loaded 4 deep.
+  const std::string instances = hostile("evil", GetParam().behaviour, "      timeout_ms: 2000\n") +
                                 "    good:\n      type: fixed-offset\n      params: {offset_deg: 0, sigma_deg: 3}\n";
   const CliResult r = run(instances, (dir_ / "track.csv").string());
   EXPECT_EQ(r.status, 0) << r.err;
@@ -340,7 +341,7 @@ INSTANTIATE_TEST_SUITE_P(Behaviours, HostileRun,
                          ::testing::Values(Case{"segfault", "crashed (Segmentation fault) at footfall 40"},
                                            Case{"abort", "crashed (Aborted) at footfall 40"},
                                            Case{"exit", "exited with status 0 at footfall 40"},
-                                           Case{"loop", "hung (no answer within 500 ms; killed) at footfall 40"}),
+                                           Case{"loop", "hung (no answer within 2000 ms; killed) at footfall 40"}),
                          [](const auto& info) { return std::string(info.param.behaviour); });
 
 TEST_F(IsolationCli, APrintingPluginNeverReachesAStdoutTrackIsolatedOrInProcess) {

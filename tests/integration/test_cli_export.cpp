@@ -7,13 +7,14 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
 #include <numbers>
-#include <regex>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -62,21 +63,34 @@ OgrOutput ogrinfo(const std::string& file, const std::string& layer = "") {
   while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) out.text.append(buf.data(), n);
   const int status = ::pclose(pipe);
   out.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  static const std::regex driver_re("using driver `([^']+)'");
-  static const std::regex feature_re("^OGRFeature\\(([^)]*)\\):\\d+$");
-  static const std::regex field_re("^  (\\S+) \\(\\w+\\) = (.*)$");
-  static const std::regex geometry_re("^  ((?:MULTI)?(?:POINT|LINESTRING)(?: Z)?) \\((.*)\\)$");
-  std::smatch m;
-  if (std::regex_search(out.text, m, driver_re)) out.driver = m[1];
+  // Plain string matching, not <regex>: GCC 12's std::regex warns falsely
+  // (-Wmaybe-uninitialized) in the sanitized build.
+  const auto after = [](const std::string& text, const std::string& prefix) -> std::optional<std::string> {
+    if (text.rfind(prefix, 0) != 0) return std::nullopt;
+    return text.substr(prefix.size());
+  };
+  if (const auto d = out.text.find("using driver `"); d != std::string::npos) {
+    const std::size_t from = d + std::strlen("using driver `"), to = out.text.find('\'', from);
+    if (to != std::string::npos) out.driver = out.text.substr(from, to - from);
+  }
   std::istringstream lines(out.text);
   std::string line;
   while (std::getline(lines, line)) {
-    if (std::regex_match(line, m, feature_re)) {
-      out.features.push_back({m[1], "", {}, {}});
-    } else if (!out.features.empty() && std::regex_match(line, m, geometry_re)) {
+    // OGRFeature(LAYER):N
+    if (const auto rest = after(line, "OGRFeature("); rest && rest->find("):") != std::string::npos) {
+      out.features.push_back({rest->substr(0, rest->rfind("):")), "", {}, {}});
+      continue;
+    }
+    const auto body = after(line, "  ");
+    if (out.features.empty() || !body || body->empty() || (*body)[0] == ' ') continue;
+    // "  [MULTI]POINT|LINESTRING[ Z] (...)"
+    const std::size_t paren = body->find(" (");
+    const std::string kind = paren == std::string::npos ? std::string() : body->substr(0, paren);
+    const std::string base = kind.rfind("MULTI", 0) == 0 ? kind.substr(5) : kind;
+    if ((base == "POINT" || base == "LINESTRING" || base == "POINT Z" || base == "LINESTRING Z") && body->back() == ')') {
       OgrFeature& f = out.features.back();
-      f.geometry = m[1];
-      std::string list = m[2];
+      f.geometry = kind;
+      std::string list = body->substr(paren + 2, body->size() - paren - 3);
       for (char& c : list)
         if (c == '(' || c == ')') c = ' ';
       std::istringstream tuples(list);
@@ -88,9 +102,12 @@ OgrOutput ogrinfo(const std::string& file, const std::string& layer = "") {
         if (!(v >> p[2])) p[2] = std::nan("");
         f.coords.push_back(p);
       }
-    } else if (!out.features.empty() && std::regex_match(line, m, field_re)) {
-      out.features.back().fields[m[1]] = m[2];
+      continue;
     }
+    // "  NAME (Type) = VALUE"
+    const std::size_t space = body->find(' '), eq = body->find(") = ");
+    if (space != std::string::npos && eq != std::string::npos && space < eq && body->compare(space, 2, " (") == 0)
+      out.features.back().fields[body->substr(0, space)] = body->substr(eq + 4);
   }
   return out;
 }
