@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 namespace pdrnav::testing {
@@ -41,6 +42,20 @@ inline double json_number(const std::string& json, const std::string& key) {
   const auto at = json.find("\"" + key + "\":");
   if (at == std::string::npos) return std::nan("");
   return std::stod(json.substr(at + key.size() + 3));
+}
+
+// The three numbers of the first "key":[x,y,z] (NaN if absent).
+inline std::array<double, 3> json_vector3(const std::string& json, const std::string& key) {
+  std::array<double, 3> v{std::nan(""), std::nan(""), std::nan("")};
+  auto at = json.find("\"" + key + "\":[");
+  if (at == std::string::npos) return v;
+  const char* p = json.c_str() + at + key.size() + 4;
+  for (double& x : v) {
+    char* end = nullptr;
+    x = std::strtod(p, &end);
+    p = end + 1;  // past the comma
+  }
+  return v;
 }
 
 }  // namespace pdrnav::testing

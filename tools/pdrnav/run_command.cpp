@@ -2,6 +2,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <map>
+#include <numbers>
 #include <memory>
 #include <string>
 
@@ -40,6 +41,15 @@ void print_summary(std::FILE* out, const RunRequest& req, const RunSummary& s) {
               s.final_position.y(), s.final_position.z(), s.final_heading_deg);
   std::fprintf(out, "stance     sensor %.3f m above the rolling contact (+- %.3f m, estimated)\n", s.pdr.rolling_height_m,
                s.pdr.rolling_height_sigma_m);
+  const double deg = 180.0 / std::numbers::pi;
+  const Eigen::Vector3d& bg = s.pdr.gyro_bias_rad_s;
+  const Eigen::Vector3d& sg = s.pdr.gyro_bias_sigma_rad_s;
+  const Eigen::Vector3d& ba = s.pdr.accel_bias_mps2;
+  const Eigen::Vector3d& sa = s.pdr.accel_bias_sigma_mps2;
+  std::fprintf(out, "gyro bias  %+.3f %+.3f %+.3f deg/s (+- %.3f %.3f %.3f; body x y z, estimated)\n", bg.x() * deg,
+               bg.y() * deg, bg.z() * deg, sg.x() * deg, sg.y() * deg, sg.z() * deg);
+  std::fprintf(out, "accel bias %+.3f %+.3f %+.3f m/s^2 (+- %.3f %.3f %.3f; body x y z, estimated)\n", ba.x(), ba.y(), ba.z(),
+               sa.x(), sa.y(), sa.z());
   std::fprintf(out, "heading    walking direction = sensor heading %+.1f deg (mount yaw, %s)\n", s.mount_yaw_deg,
                s.mount_yaw_fixed ? "from the sensor profile"
                                  : ("estimated from " + std::to_string(s.mount_yaw_strides) + " strides").c_str());

@@ -39,6 +39,19 @@ PdrStats PdrCore::stats() const {
   const double var = filter_.covariance()(ErrorStateFilter::kRollingHeight, ErrorStateFilter::kRollingHeight);
   s.rolling_height_m = aligned_ ? rolling_height_ : params_.filter.rolling_height_m;
   s.rolling_height_sigma_m = aligned_ ? std::sqrt(std::max(var, 0.0)) : params_.filter.rolling_height_sigma_m;
+  if (aligned_) {
+    const auto& p = filter_.covariance();
+    const auto sigma = [&p](int i0) {
+      return Eigen::Vector3d(p.diagonal().segment<3>(i0).cwiseMax(0.0).cwiseSqrt());
+    };
+    s.gyro_bias_rad_s = gyro_bias_;
+    s.gyro_bias_sigma_rad_s = sigma(ErrorStateFilter::kGyroBias);
+    s.accel_bias_mps2 = accel_bias_;
+    s.accel_bias_sigma_mps2 = sigma(ErrorStateFilter::kAccelBias);
+  } else {
+    s.gyro_bias_sigma_rad_s.setConstant(params_.filter.initial_gyro_bias_sigma_rad_s);
+    s.accel_bias_sigma_mps2.setConstant(params_.filter.initial_accel_bias_sigma_mps2);
+  }
   return s;
 }
 
@@ -413,6 +426,7 @@ bool PdrCore::close_stance(bool next_stride) {
   rest_position_correction_.setZero();
   rest_heading_correction_ = 0.0;
 
+  if (stats_.footfalls == 0) stats_.first_footfall_gyro_bias_rad_s = gyro_bias_;
   stats_.distance_m += ff.step.head<2>().norm();
   ++stats_.footfalls;
   have_footfall_ = true;

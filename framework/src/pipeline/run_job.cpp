@@ -121,6 +121,15 @@ std::string run_summary_json(const RunRequest& req, const RunSummary& s) {
       .field("accel_saturated_samples", s.pdr.accel_saturated_samples)
       .field("rolling_height_m", s.pdr.rolling_height_m)
       .field("rolling_height_sigma_m", s.pdr.rolling_height_sigma_m);
+  const auto vec = [&w](const char* key, const Eigen::Vector3d& v, double scale) {
+    w.key(key).begin_array().value(v.x() * scale).value(v.y() * scale).value(v.z() * scale).end_array();
+  };
+  const double deg = 180.0 / std::numbers::pi;
+  vec("gyro_bias_deg_s", s.pdr.gyro_bias_rad_s, deg);
+  vec("gyro_bias_sigma_deg_s", s.pdr.gyro_bias_sigma_rad_s, deg);
+  vec("first_footfall_gyro_bias_deg_s", s.pdr.first_footfall_gyro_bias_rad_s, deg);
+  vec("accel_bias_mps2", s.pdr.accel_bias_mps2, 1.0);
+  vec("accel_bias_sigma_mps2", s.pdr.accel_bias_sigma_mps2, 1.0);
   w.key("timing")
       .begin_object()
       .field("duplicate_rows", t.duplicate_rows)

@@ -37,6 +37,14 @@ struct PdrStats {
   double distance_m = 0.0;              // horizontal path length between footfalls
   double rolling_height_m = 0.0;        // estimate at the end (error_state_filter.hpp)
   double rolling_height_sigma_m = 0.0;
+  // The filter's sensor-bias estimates (body FLU; docs/conventions.md), with their 1-sigma, at
+  // the end and, for the gyro, at the first footfall: what the stances taught the filter after
+  // the start rest (docs/accuracy.md, "Where the vertical bias is learnt").
+  Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gyro_bias_sigma_rad_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d first_footfall_gyro_bias_rad_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_bias_sigma_mps2 = Eigen::Vector3d::Zero();
   TimingStats timing;
 };
 
