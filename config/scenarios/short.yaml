@@ -8,7 +8,8 @@
 #          heel_strike_g, heel_strike_hz, heel_strike_s, foot_flat_s, turn_pivot_fraction,
 #          heel_rocker_fraction, forefoot_rocker_fraction, midstance_roll_deg_s,
 #          midstance_roll_fraction, rollover_radius_m, sensor_height_m, sensor_ahead_m,
-#          stance_wobble_deg_s, stance_wobble_hz, start_still_s, end_still_s}
+#          stance_wobble_deg_s, stance_wobble_hz, rest_creep_tilt_deg, rest_creep_turn_deg,
+#          rest_creep_period_s, start_still_s, end_still_s}
 #   imu: {errors: true, gyro: {...}, accel: {...}}       (defaults: Memsense nIMU)
 #   magnetometer: {errors, noise_uT, hard_iron_uT | hard_iron_sigma_uT, soft_iron_sigma,
 #                  misalignment_deg, range_uT, lsb_uT, sensor_seed (iron and misalignment

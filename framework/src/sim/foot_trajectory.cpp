@@ -95,6 +95,18 @@ void attitude(FootState& s, double yaw, double dyaw, double pitch, double dpitch
   s.yaw = yaw;
 }
 
+// Its time derivative, for ZYX Euler angles (value, rate, acceleration each).
+Eigen::Vector3d body_rate_derivative(const D2& yaw, const D2& pitch, const D2& roll) {
+  const double sp = std::sin(pitch.f), cp = std::cos(pitch.f), sr = std::sin(roll.f), cr = std::cos(roll.f);
+  const double dy = yaw.d, dp = pitch.d, dr = roll.d;
+  return {roll.dd - cp * dp * dy - sp * yaw.dd,
+          -sr * dr * dp + cr * pitch.dd + cr * dr * cp * dy - sr * sp * dp * dy + sr * cp * yaw.dd,
+          -cr * dr * dp - sr * pitch.dd - sr * dr * cp * dy - cr * sp * dp * dy + cr * cp * yaw.dd};
+}
+
+D2 operator+(const D2& a, const D2& b) { return {a.f + b.f, a.d + b.d, a.dd + b.dd}; }
+D2 product(const D2& a, const D2& b) { return {a.f * b.f, a.d * b.f + a.f * b.d, a.dd * b.f + 2.0 * a.d * b.d + a.f * b.dd}; }
+
 }  // namespace
 
 FootTrajectory::FootTrajectory(std::vector<Footstep> steps, const GaitParameters& gait)
@@ -162,6 +174,63 @@ FootState FootTrajectory::rocker(const Footstep& f, double t, bool heel) const {
   return s;
 }
 
+FootState FootTrajectory::flat(std::size_t k, double t) const {
+  // Foot flat. Two small motions of the foot on the floor, both rotations about the sole's
+  // contact below the sensor, so the sensor moves a little as a rolling foot does:
+  // - the wobble, a rocking (pitch, and half as much roll) at stance_wobble_hz;
+  // - over a rest, the creep of weight shifting: a slow wander about all three axes, each
+  //   sin(2 pi t / rest_creep_period_s + phase) x rest_creep_tilt_rad (rest_creep_turn_rad
+  //   about the vertical) under a window that rises
+  //   from 0 over an eighth of the period after foot-flat and falls back to 0 before heel-off
+  //   (a standing start has no rise: it begins displaced). A walking stance's foot-flat is too
+  //   short for the window to open. The phases are fixed per footstep (the golden-ratio
+  //   sequence): the path is the scenario's, the seed only draws the sensor errors.
+  // Without either it is exactly still.
+  const Footstep& A = steps_[k];
+  FootState s;
+  s.stance = true;
+  s.p = A.p;
+  const double t_flat = A.t_flat(), t_off = A.t_heel_off();
+  D2 yaw{A.yaw_land, 0, 0}, pitch{A.pitch, 0, 0}, roll{0, 0, 0};
+  bool moves = false;
+  if (gait_.stance_wobble_rad_s > 0.0 && t_off > t_flat) {
+    const double w = 2.0 * std::numbers::pi * gait_.stance_wobble_hz, amp = gait_.stance_wobble_rad_s / w;
+    const D2 win = windowed(bump, t, t_flat, t_off);
+    const double tt = t - t_flat, sn = std::sin(w * tt), cs = std::cos(w * tt);
+    const D2 th = {amp * win.f * sn, amp * (win.d * sn + win.f * w * cs),
+                   amp * (win.dd * sn + 2.0 * win.d * w * cs - win.f * w * w * sn)};
+    pitch = pitch + th;
+    roll = roll + D2{0.5 * th.f, 0.5 * th.d, 0.5 * th.dd};
+    moves = true;
+  }
+  if ((gait_.rest_creep_tilt_rad > 0.0 || gait_.rest_creep_turn_rad > 0.0) && t_off > t_flat) {
+    const double tau = gait_.rest_creep_period_s / 8.0;
+    const D2 fall = windowed(smoothstep, t_off - t, 0.0, tau);  // derivatives in -t
+    D2 win{fall.f, -fall.d, fall.dd};
+    if (k > 0) win = product(windowed(smoothstep, t, t_flat, t_flat + tau), win);
+    const double w = 2.0 * std::numbers::pi / gait_.rest_creep_period_s, tt = t - t_flat;
+    D2* axes[3] = {&yaw, &pitch, &roll};
+    const double amp[3] = {gait_.rest_creep_turn_rad, gait_.rest_creep_tilt_rad, gait_.rest_creep_tilt_rad};
+    for (int i = 0; i < 3; ++i) {
+      double phase = 0.6180339887498949 * static_cast<double>(k + 1) + 0.25 * i;
+      phase = 2.0 * std::numbers::pi * (phase - std::floor(phase));
+      const double sn = std::sin(w * tt + phase), cs = std::cos(w * tt + phase);
+      const D2 wave{amp[i] * sn, amp[i] * w * cs, -amp[i] * w * w * sn};
+      *axes[i] = *axes[i] + product(win, wave);
+    }
+    moves = true;
+  }
+  attitude(s, yaw.f, yaw.d, pitch.f, pitch.d, roll.f, roll.d);
+  if (!moves) return s;
+  const Eigen::Vector3d dw = body_rate_derivative(yaw, pitch, roll);
+  const Eigen::Vector3d r(gait_.sensor_ahead_m, 0.0, gait_.sensor_height_m);  // from the contact
+  const Eigen::Vector3d c = A.p - rot_z(A.yaw_land) * rot_y(A.pitch) * r;
+  s.p = c + s.r_nb * r;
+  s.v = s.r_nb * s.omega_b.cross(r);
+  s.a = s.r_nb * (dw.cross(r) + s.omega_b.cross(s.omega_b.cross(r)));
+  return s;
+}
+
 FootState FootTrajectory::evaluate(double t) {
   if (t < steps_[k_].t_land) k_ = 0;  // moved backwards: restart the cursor
   while (k_ + 1 < steps_.size() && t >= steps_[k_ + 1].t_land) ++k_;
@@ -173,31 +242,7 @@ FootState FootTrajectory::evaluate(double t) {
     } else if (A.forefoot_rocker_s > 0.0 && t > A.t_heel_off()) {
       s = rocker(A, t, false);
     } else {
-      // Foot flat, with a small wobble of the foot on the floor: a rocking about the sole's
-      // contact below the sensor (pitch, and half as much roll), so the sensor moves a little
-      // as a rolling foot does. Without wobble it is exactly still.
-      s.stance = true;
-      s.p = A.p;
-      const double t_flat = A.t_flat(), t_off = A.t_heel_off();
-      if (gait_.stance_wobble_rad_s > 0.0 && t_off > t_flat) {
-        const double w = 2.0 * std::numbers::pi * gait_.stance_wobble_hz, amp = gait_.stance_wobble_rad_s / w;
-        const D2 win = windowed(bump, t, t_flat, t_off);
-        const double tt = t - t_flat, sn = std::sin(w * tt), cs = std::cos(w * tt);
-        const D2 th = {amp * win.f * sn, amp * (win.d * sn + win.f * w * cs),
-                       amp * (win.dd * sn + 2.0 * win.d * w * cs - win.f * w * w * sn)};
-        const D2 ph = {0.5 * th.f, 0.5 * th.d, 0.5 * th.dd};
-        attitude(s, A.yaw_land, 0.0, A.pitch + th.f, th.d, ph.f, ph.d);
-        // R = Rz Ry(theta) Rx(phi): w = (phi', theta' cos phi, -theta' sin phi).
-        const double cph = std::cos(ph.f), sph = std::sin(ph.f);
-        const Eigen::Vector3d dw(ph.dd, th.dd * cph - th.d * ph.d * sph, -th.dd * sph - th.d * ph.d * cph);
-        const Eigen::Vector3d r(gait_.sensor_ahead_m, 0.0, gait_.sensor_height_m);  // from the contact
-        const Eigen::Vector3d c = A.p - rot_z(A.yaw_land) * rot_y(A.pitch) * r;
-        s.p = c + s.r_nb * r;
-        s.v = s.r_nb * s.omega_b.cross(r);
-        s.a = s.r_nb * (dw.cross(r) + s.omega_b.cross(s.omega_b.cross(r)));
-      } else {
-        attitude(s, A.yaw_land, 0.0, A.pitch, 0.0, 0.0, 0.0);
-      }
+      s = flat(k_, t);
     }
     s.footstep = k_;
     s.context = A.context;

@@ -120,6 +120,9 @@ void parse_gait(const ConfigNode& n, GaitParameters& g) {
   g.sensor_ahead_m = n.number("sensor_ahead_m", g.sensor_ahead_m, -0.3, 0.3);
   g.stance_wobble_rad_s = n.number("stance_wobble_deg_s", g.stance_wobble_rad_s / kDeg, 0.0, 60.0) * kDeg;
   g.stance_wobble_hz = n.number("stance_wobble_hz", g.stance_wobble_hz, 0.5, 50.0);
+  g.rest_creep_tilt_rad = n.number("rest_creep_tilt_deg", g.rest_creep_tilt_rad / kDeg, 0.0, 5.0) * kDeg;
+  g.rest_creep_turn_rad = n.number("rest_creep_turn_deg", g.rest_creep_turn_rad / kDeg, 0.0, 5.0) * kDeg;
+  g.rest_creep_period_s = n.number("rest_creep_period_s", g.rest_creep_period_s, 0.5, 600.0);
   g.turn_pivot_fraction = n.number("turn_pivot_fraction", g.turn_pivot_fraction, 0.0, 1.0);
   g.start_still_s = n.number("start_still_s", g.start_still_s, 0.5, 600.0);
   g.end_still_s = n.number("end_still_s", g.end_still_s, 0.5, 600.0);

@@ -6,7 +6,7 @@
 // contact, so the sensor moves for most of every stance, as a point on a wheel does:
 //   heel rocker:     from heel strike (already rolling down) to foot-flat;
 //   foot flat:       at the slope's pitch, the sensor still but for a small wobble of the
-//                    foot on the floor (exactly still without it);
+//                    foot on the floor and, over a rest, a slow creep (exactly still without);
 //   forefoot rocker: from heel-off (at rest) to toe-off (still rolling), turning the
 //                    stance's share of a corner on the ball of the foot;
 //   swing:           position and pitch by quintics that join the rockers' position, velocity
@@ -49,6 +49,8 @@ class FootTrajectory {
  private:
   // The sensor while footstep f rolls from heel strike to flat (heel) or from heel-off to toe-off.
   FootState rocker(const Footstep& f, double t, bool heel) const;
+  // The sensor while footstep k is flat: still, but for the stance wobble and the rest creep.
+  FootState flat(std::size_t k, double t) const;
 
   std::vector<Footstep> steps_;
   GaitParameters gait_;

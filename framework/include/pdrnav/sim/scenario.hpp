@@ -6,6 +6,7 @@
 // expanded into primitives (line, arc, stairs, stop) at load time, so the path is fixed by
 // the file alone: the run seed changes the sensor noise and errors, never the path.
 #include <cstdint>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -54,6 +55,15 @@ struct GaitParameters {
   // Micro-motion of the flat foot (a rocking on the floor about the sole below the sensor): peak rate and frequency.
   double stance_wobble_rad_s = 0.15;
   double stance_wobble_hz = 4.0;
+  // A flat foot's slow creep (weight shifting): peak angle about the level axes (pitch, roll)
+  // and about the vertical, and its period. Over a rest it wanders and comes back (a standing
+  // start begins displaced); a walking stance's foot-flat is too short for it to show
+  // (foot_trajectory.cpp). The tilt is the real walks' (their start rests tilt by 0.07-1 deg in
+  // 1.4-2.9 s, docs/accuracy.md); the turn is off by default: in a real log it cannot be told
+  // from the vertical gyro bias, so nothing says how large it is.
+  double rest_creep_tilt_rad = 0.25 * std::numbers::pi / 180.0;
+  double rest_creep_turn_rad = 0.0;
+  double rest_creep_period_s = 4.0;
   double turn_pivot_fraction = 0.3;   // share of a corner turned in stance, on the ball of the foot (rest in swing)
   double start_still_s = 10.0;        // standing still before the first step (alignment)
   double end_still_s = 5.0;
