@@ -53,7 +53,8 @@ inline std::array<double, 3> json_vector3(const std::string& json, const std::st
   for (double& x : v) {
     char* end = nullptr;
     x = std::strtod(p, &end);
-    p = end + 1;  // past the comma
+    if (end == p) break;  // not a number: the rest stay NaN
+    p = end + 1;          // past the comma
   }
   return v;
 }

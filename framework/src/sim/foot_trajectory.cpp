@@ -180,11 +180,11 @@ FootState FootTrajectory::flat(std::size_t k, double t) const {
   // - the wobble, a rocking (pitch, and half as much roll) at stance_wobble_hz;
   // - over a rest, the creep of weight shifting: a slow wander about all three axes, each
   //   sin(2 pi t / rest_creep_period_s + phase) x rest_creep_tilt_rad (rest_creep_turn_rad
-  //   about the vertical) under a window that rises
-  //   from 0 over an eighth of the period after foot-flat and falls back to 0 before heel-off
-  //   (a standing start has no rise: it begins displaced). A walking stance's foot-flat is too
-  //   short for the window to open. The phases are fixed per footstep (the golden-ratio
-  //   sequence): the path is the scenario's, the seed only draws the sensor errors.
+  //   about the vertical), under a window that rises from 0 over an eighth of the period
+  //   after foot-flat and falls back to 0 before heel-off (a standing start has no rise: it
+  //   begins displaced). A walking stance's foot-flat is too short for the window to open.
+  //   The phases are fixed per footstep (the golden-ratio sequence): the path is the
+  //   scenario's, the seed only draws the sensor errors.
   // Without either it is exactly still.
   const Footstep& A = steps_[k];
   FootState s;
