@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <numbers>
 #include <sstream>
 #include <string>
 
@@ -63,7 +64,7 @@ TEST_F(SimulatedWalks, RunReportsTheSensorBiasesItLearntAgainstTheSimulatorsTrut
   const std::string meta((std::istreambuf_iterator<char>(meta_file)), std::istreambuf_iterator<char>());
   const std::string run = capture(std::string("run --config ") + PDRNAV_CONFIG_DIR + "/pdr-only.yaml --input " + out +
                                   "/imu.csv --output " + out + "/track.csv --no-progress --json");
-  const double deg = 180.0 / 3.14159265358979323846;
+  const double deg = 180.0 / std::numbers::pi;
   const auto gyro_truth = pdrnav::testing::json_vector3(meta, "turn_on_bias_rad_s");
   const auto accel_truth = pdrnav::testing::json_vector3(meta, "turn_on_bias_mps2");
   const auto gyro = pdrnav::testing::json_vector3(run, "gyro_bias_deg_s");

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 
 #include "pdrnav/core/strapdown.hpp"
@@ -159,7 +160,7 @@ segments:
     const Eigen::Matrix3d nominal =
         Eigen::AngleAxisd(f.yaw_land, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
         Eigen::AngleAxisd(f.pitch, Eigen::Vector3d::UnitY()).toRotationMatrix();
-    return Eigen::AngleAxisd(nominal.transpose() * traj.evaluate(t).r_nb).angle() * 180.0 / 3.14159265358979323846;
+    return Eigen::AngleAxisd(nominal.transpose() * traj.evaluate(t).r_nb).angle() * 180.0 / std::numbers::pi;
   };
   const double start = off_nominal_deg(0, 0.0);
   std::printf("standing start: %.3f deg off its flat attitude at t = 0, %.2e at heel-off\n", start,
