@@ -27,6 +27,7 @@ aiding:
       params:
         calibration_file: mag-calibration.yaml   # relative to this file's directory
         background_calibration: true
+        levelling_offset: true        # remove the tilt an unlearnt accel bias gives, measured at each full turn
         calibration:
           min_points: 12              # footfalls in the turn (one reading per footfall)
           max_azimuth_gap_deg: 45     # a full 360 deg, in strides of up to 45 deg

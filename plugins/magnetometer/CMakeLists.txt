@@ -19,6 +19,7 @@ add_library(pdrnav_magnetometer STATIC
   src/calibration_store.cpp
   src/calibration_turn_detector.cpp
   src/magnetometer_heading_module.cpp
+  src/levelling_offset.cpp
   # The one framework helper it needs (file content quoted in messages), compiled in: the
   # plugin links no framework library.
   ${PROJECT_SOURCE_DIR}/framework/src/common/printable.cpp)

@@ -50,6 +50,10 @@ struct Walker {
   std::mt19937 rng{7};
   double noise_uT = 0.05;
   Eigen::Vector3d anomaly_uT = Eigen::Vector3d::Zero();  // ENU, added to the Earth's field
+  // A host that passes the stance's readings with the PDR attitude, and that attitude tilted by
+  // the accel bias error the PDR filter has not learnt (levelling_offset.hpp: phi x z = R db / g).
+  bool navigated = false;
+  Eigen::Vector3d accel_bias_true = Eigen::Vector3d::Zero(), accel_bias_estimate = Eigen::Vector3d::Zero();
 
   ModuleInput step(double turn_rad) {
     std::normal_distribution<double> n(0.0, 1.0);
@@ -67,6 +71,15 @@ struct Walker {
     in.pdr_heading_increment_rad = turn_rad;
     in.has_mag = true;
     in.mag_body_uT = G * (R.transpose() * b_enu) + h + noise_uT * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    if (!navigated) return in;
+    const Eigen::Vector3d v = R * (accel_bias_true - accel_bias_estimate) / 9.80665;
+    const Eigen::Vector3d phi(-v.y(), v.x(), 0.0);
+    const Eigen::Quaterniond attitude(Eigen::AngleAxisd(phi.norm(), -phi.normalized()) * R);
+    in.footfall_attitude = attitude;
+    in.accel_bias_mps2 = accel_bias_estimate;
+    for (int k = 0; k < 4; ++k)
+      in.stance_readings.push_back(
+          {G * (R.transpose() * b_enu) + h + noise_uT * Eigen::Vector3d(n(rng), n(rng), n(rng)), attitude});
     return in;
   }
 };
@@ -83,7 +96,7 @@ TEST(MagTurnDetector, FindsTheLatestFullTurnAndRetriesHalfATurnLater) {
   CalibrationTurnDetector det;  // 340 deg, 120 s, 12 points
   int ready_at = -1;
   for (int k = 0; k < 30 && ready_at < 0; ++k)
-    if (det.add(k, 22.5 * kDeg, {Eigen::Vector3d(k, 0, 0)})) ready_at = k;
+    if (det.add(k, 22.5 * kDeg, {{Eigen::Vector3d(k, 0, 0), Tilt{}, Eigen::Vector3d::Zero()}})) ready_at = k;
   // Headings 22.5, 45, ...: 340 deg between two readings first at k = 16 (382.5 against
   // 22.5 at k = 0), and k = 0 is the latest start that far back: 17 points.
   EXPECT_EQ(ready_at, 16);
@@ -91,11 +104,11 @@ TEST(MagTurnDetector, FindsTheLatestFullTurnAndRetriesHalfATurnLater) {
   det.consume(false);  // rejected: k 8..16 stay, a turn from k = 8 (202.5) is complete at 562.5
   int again = -1;
   for (int k = 17; k < 40 && again < 0; ++k)
-    if (det.add(k, 22.5 * kDeg, {Eigen::Vector3d(k, 0, 0)})) again = k;
+    if (det.add(k, 22.5 * kDeg, {{Eigen::Vector3d(k, 0, 0), Tilt{}, Eigen::Vector3d::Zero()}})) again = k;
   EXPECT_EQ(again, 24);
   // Too slow: a full turn spread over 200 s never counts.
   CalibrationTurnDetector slow;
-  for (int k = 0; k < 200; ++k) EXPECT_FALSE(slow.add(k, 1.8 * kDeg, {Eigen::Vector3d(k, 0, 0)}));
+  for (int k = 0; k < 200; ++k) EXPECT_FALSE(slow.add(k, 1.8 * kDeg, {{Eigen::Vector3d(k, 0, 0), Tilt{}, Eigen::Vector3d::Zero()}}));
 }
 
 TEST(MagModule, CalibratesAtTheCircleThenGivesTrueHeading) {
@@ -118,6 +131,64 @@ TEST(MagModule, CalibratesAtTheCircleThenGivesTrueHeading) {
   }
   std::printf("[ figures  ] module heading error after calibration: max %.3f deg\n", worst / kDeg);
   EXPECT_LT(worst, 1.0 * kDeg);  // true north: the 11-deg declination is applied
+}
+
+// An accel bias error of 0.1 m/s^2 tilts the PDR attitude by 10 mrad; levelling then leaks the
+// vertical field (1.6 H at 58 deg dip) into the horizontal: about 1 deg of heading error that
+// turns with the walker. The circle's centre in the heading frame measures it, and later
+// footfalls follow the filter's bias estimate as it learns half of the error mid-walk.
+TEST(MagModule, LevellingOffsetRemovesTheTiltOfAnUnlearntAccelBias) {
+  auto worst_heading_error = [](bool levelling) {
+    ModuleParams p;
+    p.levelling.enabled = levelling;
+    auto m = make(p);
+    Walker w;
+    w.navigated = true;
+    w.accel_bias_true = {0.10, -0.04, 0.02};
+    for (int k = 0; k < 17; ++k) m.on_footfall(w.step(22.5 * kDeg));
+    EXPECT_TRUE(m.calibrated());
+    double worst = 0.0;
+    for (int k = 0; k < 400; ++k) {
+      if (k == 200) w.accel_bias_estimate = {0.05, -0.02, 0.0};
+      const auto out = m.on_footfall(w.step(k % 25 == 24 ? 90.0 * kDeg : 0.0));
+      // Judged once the filter has settled on a leg (its readings, not its gyro memory).
+      if (k % 25 >= 15) worst = std::max(worst, std::abs(wrap_pi(out.heading_rad - w.true_heading)));
+    }
+    return worst / kDeg;
+  };
+  const double with = worst_heading_error(true), without = worst_heading_error(false);
+  std::printf("[ figures  ] heading error with an unlearnt accel bias: max %.3f deg with the levelling offset, %.3f "
+              "deg without\n",
+              with, without);
+  EXPECT_GT(without, 0.7);
+  EXPECT_LT(with, 0.25);
+}
+
+// The fit alone: a clean circle gives the accel error back; a circle bent by a disturbance, or
+// an offset no bias error could make, is refused and leaves the previous offset in place.
+TEST(LevellingOffset, MeasuresTheAccelErrorAndRefusesWhatIsNoCircleOrNoBias) {
+  const double h = 24.0, z = 38.8, g = 9.80665;
+  auto turn = [&](const Eigen::Vector2d& e, double bump_uT) {
+    std::vector<LevelledReading> r;
+    for (int k = 0; k < 16; ++k) {
+      const double psi = k * 22.5 * kDeg;
+      const Eigen::Vector2d c = h * Eigen::Vector2d(std::cos(psi), std::sin(psi)) + (z / g) * e;
+      r.push_back({Eigen::Vector3d(c.x() + (k < 4 ? bump_uT : 0.0), c.y(), -z), {}, Eigen::Vector3d::Zero()});
+    }
+    return r;
+  };
+  LevellingOffset fit;
+  EXPECT_FALSE(fit.fitted());
+  EXPECT_EQ(fit.fit(turn({0.05, -0.02}, 0.0)), "");
+  EXPECT_NEAR(fit.accel_error_mps2().x(), 0.05, 1e-9);
+  EXPECT_NEAR(fit.accel_error_mps2().y(), -0.02, 1e-9);
+  // The leak of the same error at a later footfall, where the filter has learnt 0.03 of x.
+  const Eigen::Vector2d later = fit.offset_uT({h, 0.0, -z}, {}, {0.03, 0.0, 0.0});
+  EXPECT_NEAR(later.x(), z / g * 0.02, 1e-9);
+  EXPECT_NEAR(later.y(), z / g * -0.02, 1e-9);
+  EXPECT_NE(fit.fit(turn({0.0, 0.0}, 5.0)).find("circle residual"), std::string::npos);
+  EXPECT_NE(fit.fit(turn({0.3, 0.0}, 0.0)).find("accel error"), std::string::npos);
+  EXPECT_NEAR(fit.accel_error_mps2().x(), 0.05, 1e-9);  // the refused turns changed nothing
 }
 
 TEST(MagModule, CalibrationFileCarriesOverToTheNextWalk) {
@@ -219,6 +290,7 @@ TEST(MagModule, OutdoorTrailConfigStatesTheDefaults) {
   const ModuleParams d;
   const auto cal = params.child("calibration"), dist = params.child("disturbance"), filt = params.child("filter");
   EXPECT_EQ(params.boolean("background_calibration", !d.background_calibration), d.background_calibration);
+  EXPECT_EQ(params.boolean("levelling_offset", !d.levelling.enabled), d.levelling.enabled);
   EXPECT_EQ(static_cast<std::size_t>(cal.number("min_points", 0)), d.gates.min_points);
   EXPECT_DOUBLE_EQ(cal.number("max_azimuth_gap_deg", 0), d.gates.max_azimuth_gap_deg);
   EXPECT_DOUBLE_EQ(cal.number("max_residual_rms_uT", 0), d.gates.max_residual_rms_uT);

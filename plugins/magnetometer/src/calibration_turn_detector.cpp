@@ -7,12 +7,12 @@ namespace pdrnav::magnetometer {
 
 CalibrationTurnDetector::CalibrationTurnDetector(const TurnDetectorParams& params) : p_(params) {}
 
-bool CalibrationTurnDetector::add(double t, double increment, const std::vector<Eigen::Vector3d>& fields_uT) {
+bool CalibrationTurnDetector::add(double t, double increment, const std::vector<TurnReading>& readings) {
   turn_.clear();
   heading_rad_ += increment;
-  if (fields_uT.empty()) return false;
+  if (readings.empty()) return false;
   ++footfalls_;
-  for (const auto& f : fields_uT) points_.push_back({t, f, heading_rad_, footfalls_});
+  for (const auto& r : readings) points_.push_back({t, r, heading_rad_, footfalls_});
   while (!points_.empty() && t - points_.front().t > p_.max_duration_s) points_.pop_front();
   // The shortest stretch ending now that holds a full turn: the latest start that is a turn
   // away from here (the first reading of that footfall).

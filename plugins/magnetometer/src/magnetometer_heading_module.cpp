@@ -31,7 +31,8 @@ MagnetometerHeadingModule::MagnetometerHeadingModule(const ModuleParams& params,
       log_(std::move(log)),
       turns_(params.turn),
       detector_(params.disturbance),
-      filter_(params.filter) {
+      filter_(params.filter),
+      levelling_(params.levelling) {
   if (p_.declination_rad) {
     declination_rad_ = *p_.declination_rad;
   } else if (reference_) {
@@ -83,7 +84,7 @@ void MagnetometerHeadingModule::try_background_calibration(double t) {
   ++stats_.calibration_attempts;
   std::vector<Eigen::Vector3d> m;
   m.reserve(turn.size());
-  for (const auto& p : turn) m.push_back(p.field_uT);
+  for (const auto& p : turn) m.push_back(p.reading.field_uT);
   GateVerdict verdict;
   CalibrationResult r;
   try {
@@ -119,15 +120,15 @@ void MagnetometerHeadingModule::try_background_calibration(double t) {
     } else if (q_new < q_old) {
       why = format("better than the current one (heading sigma %.2f against %.2f deg)", q_new / kDeg, q_old / kDeg);
     } else {
-      turns_.consume(true);
       if (log_)
         log_(false, "calibration at " + when +
                         format(" kept the current one: the new fit is no better (heading sigma %.2f against %.2f deg)",
                                q_new / kDeg, q_old / kDeg));
+      fit_levelling_offset(turn);
+      turns_.consume(true);
       return;
     }
   }
-  turns_.consume(true);
   use_calibration(r.calibration, false);
   ++stats_.calibrations_accepted;
   calibrated_now_ = true;
@@ -136,6 +137,8 @@ void MagnetometerHeadingModule::try_background_calibration(double t) {
                     format(" accepted: hard iron %.2f, %.2f uT, axis ratio %.3f", r.calibration.hard_iron_uT.x(),
                            r.calibration.hard_iron_uT.y(), r.calibration.stats.axis_ratio) +
                     " (" + why + ")");
+  fit_levelling_offset(turn);
+  turns_.consume(true);
   if (p_.calibration_file.empty()) return;
   StoredCalibration stored{r.calibration, {}};
   stored.origin.data_t_start_s = t_start;
@@ -148,6 +151,23 @@ void MagnetometerHeadingModule::try_background_calibration(double t) {
   } catch (const std::exception& e) {
     // Navigation goes on with the new calibration; only the next walk's start is affected.
     if (log_) log_(true, std::string("cannot save the calibration: ") + e.what());
+  }
+}
+
+void MagnetometerHeadingModule::fit_levelling_offset(const std::vector<TurnPoint>& turn) {
+  if (!p_.levelling.enabled) return;
+  std::vector<LevelledReading> levelled;
+  levelled.reserve(turn.size());
+  for (const auto& p : turn)
+    levelled.push_back({corrected_levelled(p.reading.field_uT, p.reading.tilt), p.reading.tilt, p.reading.accel_bias_mps2});
+  const std::string refused = levelling_.fit(levelled);
+  if (!log_) return;
+  if (refused.empty()) {
+    const Eigen::Vector2d e = levelling_.accel_error_mps2();
+    log_(false, format("levelling offset at this turn: the attitude's accel error is %.4f, %.4f m/s^2 (heading frame)",
+                       e.x(), e.y()));
+  } else {
+    log_(false, "levelling offset not taken at this turn: " + refused);
   }
 }
 
@@ -169,24 +189,33 @@ Euler euler_of(const Eigen::Quaterniond& q) {
 }
 }  // namespace
 
-std::vector<Eigen::Vector3d> MagnetometerHeadingModule::calibration_readings(
+std::vector<TurnReading> MagnetometerHeadingModule::calibration_readings(
     const ModuleInput& in, const std::optional<Eigen::Vector3d>& stance_mean) const {
   if (!stance_mean) return {};
-  if (in.stance_readings.empty()) return {*stance_mean};
+  if (in.stance_readings.empty()) return {{*stance_mean, in.tilt, in.accel_bias_mps2}};
   // The stance's own readings, at most kReadingsPerFootfall of them spread evenly over it:
   // the points of the circle at full rate. All of the stance, not only its flattest part:
   // picking by tilt biases the subset towards one end of the foot's roll.
-  std::vector<Eigen::Vector3d> out;
+  std::vector<TurnReading> out;
   const std::size_t n = in.stance_readings.size(), k = std::min(n, kReadingsPerFootfall);
   for (std::size_t i = 0; i < k; ++i) {
-    const Eigen::Vector3d& m = in.stance_readings[i * n / k].mag_body_uT;
-    if (m.allFinite()) out.push_back(m);
+    const auto& r = in.stance_readings[i * n / k];
+    const Euler e = euler_of(r.attitude);
+    if (r.mag_body_uT.allFinite()) out.push_back({r.mag_body_uT, Tilt{e.roll, e.pitch}, in.accel_bias_mps2});
   }
-  if (out.empty()) return {*stance_mean};
+  if (out.empty()) return {{*stance_mean, in.tilt, in.accel_bias_mps2}};
   return out;
 }
 
 Eigen::Vector3d MagnetometerHeadingModule::levelled_field(const ModuleInput& in) const {
+  Eigen::Vector3d c = levelled_stance(in);
+  const Euler e = euler_of(in.footfall_attitude);
+  const Tilt tilt = in.stance_readings.empty() ? in.tilt : Tilt{e.roll, e.pitch};
+  c.head<2>() -= levelling_.offset_uT(c, tilt, in.accel_bias_mps2);
+  return c;
+}
+
+Eigen::Vector3d MagnetometerHeadingModule::levelled_stance(const ModuleInput& in) const {
   if (in.stance_readings.empty()) return corrected_levelled(in.mag_body_uT, in.tilt);
   // Each reading levelled with its own attitude, turned into the footfall's heading frame by
   // the PDR's yaw change since, then averaged. With R = Rz(yaw) Ry(pitch) Rx(roll), levelling
@@ -305,6 +334,8 @@ ModuleOutput MagnetometerHeadingModule::on_footfall(const ModuleInput& in) {
   out.values.emplace_back("innovation_deg", filter_.last_innovation_rad() / kDeg);
   out.values.emplace_back("bias_deg_h", filter_.bias_rad_s() / kDeg * 3600.0);
   out.values.emplace_back("calibrations", static_cast<double>(stats_.calibrations_accepted));
+  out.values.emplace_back("levelling_error_x_mps2", levelling_.accel_error_mps2().x());
+  out.values.emplace_back("levelling_error_y_mps2", levelling_.accel_error_mps2().y());
   out.values.emplace_back("flagged_pct", stats_.measurements ? 100.0 * static_cast<double>(stats_.flagged) /
                                                                    static_cast<double>(stats_.measurements)
                                                              : 0.0);

@@ -36,6 +36,7 @@ mag::ModuleParams read_params(const Host& h) {
   p.background_calibration = h.boolean("background_calibration", p.background_calibration);
   p.scale_to_reference = h.boolean("scale_to_reference", p.scale_to_reference);
   p.aid_uncalibrated = h.boolean("aid_uncalibrated", p.aid_uncalibrated);
+  p.levelling.enabled = h.boolean("levelling_offset", p.levelling.enabled);
   const double declination = h.number("declination_deg", std::numeric_limits<double>::quiet_NaN());
   if (!std::isnan(declination)) p.declination_rad = bounded(h, "declination_deg", 0.0, -180.0, 180.0) * kDeg;
 
@@ -125,6 +126,7 @@ class MagnetometerPlugin final : public pdrnav::sdk::HeadingAidPlugin {
     in.has_mag = f.has_mag != 0;
     in.mag_body_uT = Eigen::Vector3d(f.mean_mag[0], f.mean_mag[1], f.mean_mag[2]);
     in.tilt = {f.accel_roll_rad, f.accel_pitch_rad};
+    in.accel_bias_mps2 = Eigen::Vector3d(f.accel_bias[0], f.accel_bias[1], f.accel_bias[2]);
     in.fused_absolute = pdrnav::sdk::fused_heading_absolute(f);
     if (samples.navigated()) {
       auto quat = [](const double* q) { return Eigen::Quaterniond(q[0], q[1], q[2], q[3]); };

@@ -11,6 +11,8 @@
 
 #include <Eigen/Core>
 
+#include "pdrnav/magnetometer/magnetometer_calibration.hpp"
+
 namespace pdrnav::magnetometer {
 
 struct TurnDetectorParams {
@@ -22,10 +24,17 @@ struct TurnDetectorParams {
   std::size_t min_points = 12;    // footfalls with a field reading (a 3.5-m circle gives ~16)
 };
 
-// One reading of a footfall's stance (several per footfall when the host passes them).
+// One reading of a footfall's stance (several per footfall when the host passes them), with
+// what levelling it needs later: the attitude's tilt then, and the PDR's accel bias estimate.
+struct TurnReading {
+  Eigen::Vector3d field_uT = Eigen::Vector3d::Zero();  // raw field, body frame
+  Tilt tilt;
+  Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();
+};
+
 struct TurnPoint {
   double t = 0.0;
-  Eigen::Vector3d field_uT = Eigen::Vector3d::Zero();  // raw field, body frame
+  TurnReading reading;
   double pdr_heading_rad = 0.0;                        // the footfall's, unwrapped, clockwise
   std::size_t footfall = 0;                            // counts footfalls, for min_points
 };
@@ -34,10 +43,10 @@ class CalibrationTurnDetector {
  public:
   explicit CalibrationTurnDetector(const TurnDetectorParams& params = {});
 
-  // One footfall: its PDR heading increment (clockwise, rad) and its field readings (none,
+  // One footfall: its PDR heading increment (clockwise, rad) and its readings (none,
   // the stance mean, or the stance's own readings). True when the readings of the last full
   // turn are ready in turn().
-  bool add(double t, double pdr_heading_increment_rad, const std::vector<Eigen::Vector3d>& fields_uT);
+  bool add(double t, double pdr_heading_increment_rad, const std::vector<TurnReading>& readings);
   const std::vector<TurnPoint>& turn() const { return turn_; }
   // Footfalls in turn().
   std::size_t turn_footfalls() const;

@@ -22,6 +22,7 @@
 #include "pdrnav/magnetometer/calibration_turn_detector.hpp"
 #include "pdrnav/magnetometer/disturbance_detector.hpp"
 #include "pdrnav/magnetometer/heading_filter.hpp"
+#include "pdrnav/magnetometer/levelling_offset.hpp"
 #include "pdrnav/magnetometer/magnetometer_calibration.hpp"
 
 namespace pdrnav::magnetometer {
@@ -41,6 +42,7 @@ struct ModuleParams {
   TurnDetectorParams turn;
   DisturbanceParams disturbance;
   HeadingFilterParams filter;
+  LevellingOffsetParams levelling;     // fitted at every full turn that calibrates
   bool background_calibration = true;  // fit at every full turn (section 3.5)
   std::string calibration_file;        // load at start, write each accepted fit; "" = neither
   // Declination (rad, east): explicit, else the site's IGRF value, else 0 (magnetic headings).
@@ -72,6 +74,7 @@ struct ModuleInput {
   bool has_mag = false;
   Eigen::Vector3d mag_body_uT = Eigen::Vector3d::Zero();  // stance mean, body FLU
   Tilt tilt;                           // accelerometer roll/pitch at the footfall
+  Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();  // the PDR filter's, body
   bool fused_absolute = true;          // whether the host's heading (a seed) is absolute
   // From a host that passes each sample's attitude (ABI 1.2): the stance's readings with the
   // PDR attitude (body FLU -> ENU) of each, and the attitude at the footfall. The heading is
@@ -133,13 +136,17 @@ class MagnetometerHeadingModule {
   // after levelling; else before (the background fit).
   void use_calibration(const MagnetometerCalibration& c, bool levelled_input);
   void try_background_calibration(double t);
-  // The corrected field at the footfall, levelled (x forward, z up): from the stance's
-  // readings when the host passes them, else from the stance mean and the accelerometer tilt.
+  // The corrected field at the footfall, levelled (x forward, z up), less the levelling offset.
   Eigen::Vector3d levelled_field(const ModuleInput& in) const;
+  // The same before the offset: from the stance's readings when the host passes them, else
+  // from the stance mean and the accelerometer tilt.
+  Eigen::Vector3d levelled_stance(const ModuleInput& in) const;
   // A footfall's readings for the background calibration: the stance's own readings when the
   // host passes them, else the stance mean.
-  std::vector<Eigen::Vector3d> calibration_readings(const ModuleInput& in,
-                                                    const std::optional<Eigen::Vector3d>& stance_mean) const;
+  std::vector<TurnReading> calibration_readings(const ModuleInput& in,
+                                               const std::optional<Eigen::Vector3d>& stance_mean) const;
+  // The levelling offset of the turn just fitted, with the calibration now in use.
+  void fit_levelling_offset(const std::vector<TurnPoint>& turn);
   Eigen::Vector3d corrected_levelled(const Eigen::Vector3d& m_body, const Tilt& tilt) const;
   void fit_reference(MagnetometerCalibration& c) const;
 
@@ -152,6 +159,7 @@ class MagnetometerHeadingModule {
   CalibrationTurnDetector turns_;
   DisturbanceDetector detector_;
   HeadingKalmanFilter filter_;
+  LevellingOffset levelling_;
   std::optional<std::pair<double, double>> pending_seed_;
   bool calibrated_now_ = false;
   double last_update_t_ = std::numeric_limits<double>::quiet_NaN();  // last reading the filter took
