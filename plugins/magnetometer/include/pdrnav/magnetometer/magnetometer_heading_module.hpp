@@ -42,7 +42,7 @@ struct ModuleParams {
   TurnDetectorParams turn;
   DisturbanceParams disturbance;
   HeadingFilterParams filter;
-  LevellingOffsetParams levelling;     // fitted at every full turn that calibrates
+  LevellingOffsetParams levelling;     // measured at every full turn whose fit passes the gates
   bool background_calibration = true;  // fit at every full turn (section 3.5)
   std::string calibration_file;        // load at start, write each accepted fit; "" = neither
   // Declination (rad, east): explicit, else the site's IGRF value, else 0 (magnetic headings).
