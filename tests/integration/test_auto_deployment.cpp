@@ -139,8 +139,8 @@ TEST_F(AutoDeployment, OpenHallCrossedDiagonally) {
 }
 
 // Tunnels with rails. Target: max <= 2 % of distance (the magnetometer alone: 4.8-17.6 %,
-// PDR-only up to 25-31 %). Met on tunnel-bend seeds 1 and 3 only: seed 2 reaches 2.13 %, the
-// older tunnel scenario (three bends, a stop, a faster straight) 1.4-2.6 % (docs/hde.md, "The
+// PDR-only up to 25-31 %). Met on tunnel-bend seeds 1 and 3 only: seed 2 reaches 2.19 %, the
+// older tunnel scenario (three bends, a stop, a faster straight) 2.1-2.6 % (docs/hde.md, "The
 // misses"). The bounds are what the deployment does, so it cannot get worse unnoticed.
 TEST_F(AutoDeployment, TunnelsWithBends) {
   const std::map<std::string, double> bound = {{"tunnel-bend", 2.25}, {"tunnel", 2.8}};

@@ -257,6 +257,16 @@ TEST(MagModule, RelativeSeedIsIgnoredAbsoluteSeedIsKept) {
   in = w.step(0.0);
   out = abs_seed.on_footfall(in);
   EXPECT_GT(wrap_pi(out.heading_rad - w.true_heading), 1.0 * kDeg);
+  // The host seeds with the fused heading at the footfall it passes next, that stride's turn
+  // included: a handover in a turn must not add the turn twice (it did: 24 deg at the end of
+  // a calibration circle, held for four footfalls by the consistency check).
+  auto in_turn = make(p);
+  in = w.step(30.0 * kDeg);
+  in_turn.seed(w.true_heading + 2.0 * kDeg, std::pow(0.2 * kDeg, 2));
+  out = in_turn.on_footfall(in);
+  ASSERT_TRUE(out.has_heading);
+  EXPECT_NEAR(wrap_pi(out.heading_rad - w.true_heading) / kDeg, 2.0, 1.0);
+  EXPECT_FALSE(out.disturbed);
   std::remove(file.c_str());
 }
 

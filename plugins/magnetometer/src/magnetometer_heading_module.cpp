@@ -243,11 +243,15 @@ Eigen::Vector3d MagnetometerHeadingModule::levelled_stance(const ModuleInput& in
 ModuleOutput MagnetometerHeadingModule::on_footfall(const ModuleInput& in) {
   ++stats_.footfalls;
   calibrated_now_ = false;
+  // The host's seed is the fused heading at this footfall, this stride's turn included
+  // (HeadingFusion seeds just before it passes the footfall): it is not predicted again.
+  bool seeded_here = false;
   if (pending_seed_) {
     // A relative host heading (nothing absolute has set it yet) is no prior for an absolute
     // sensor: the first good magnetometer heading seeds the filter instead.
     if (in.fused_absolute) {
       filter_.seed(pending_seed_->first, pending_seed_->second);
+      seeded_here = true;
     } else {
       filter_.reset();
     }
@@ -267,7 +271,7 @@ ModuleOutput MagnetometerHeadingModule::on_footfall(const ModuleInput& in) {
       increment += own / span * in.rest_heading_correction_rad + filter_.bias_rad_s() * own;
     last_rest_t_ = in.t;
   }
-  if (filter_.seeded()) filter_.predict(increment, in.dt_s);
+  if (filter_.seeded() && !seeded_here) filter_.predict(increment, in.dt_s);
 
   const bool finite = in.has_mag && in.mag_body_uT.allFinite() && std::isfinite(in.tilt.roll_rad) &&
                       std::isfinite(in.tilt.pitch_rad);

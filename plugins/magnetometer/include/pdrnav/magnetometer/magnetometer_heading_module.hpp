@@ -117,7 +117,8 @@ class MagnetometerHeadingModule {
   // Loads params.calibration_file when set (missing/corrupt/foreign: a warning, uncalibrated).
   MagnetometerHeadingModule(const ModuleParams& params, std::optional<ReferenceField> reference, Log log);
 
-  // Host handover (applied at the next footfall, which tells whether it is absolute).
+  // Host handover: the fused heading at the next footfall, that footfall's turn included
+  // (applied there; the footfall tells whether it is absolute).
   void seed(double heading_rad, double variance_rad2);
   ModuleOutput on_footfall(const ModuleInput& in);
 
