@@ -5,6 +5,7 @@
 // correction the way HeadingFusion does (HEADING_CORRECTION: total correction added to the
 // PDR heading, held while the aid says nothing).
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -125,8 +126,23 @@ class Pdr {
     started_ = true;
     variance_ += e_.heading_walk_deg2_s * kDeg * kDeg * dt;
     in.pdr_heading_variance_rad2 = variance_;
-    in.pdr_vertical_gyro_bias_rad_s = 0.0;
+    in.pdr_vertical_gyro_bias_rad_s = vertical_bias_;
+    in.pdr_vertical_gyro_bias_variance = vertical_bias_variance_;
     return in;
+  }
+  // The gyro bias wanders: from now on the PDR drifts at drift_deg_h (continuously: the
+  // error gathered so far stays), and its bias estimate does not know.
+  void wander(double drift_deg_h) {
+    offset_ += (e_.drift_deg_h - drift_deg_h) * kDeg / 3600.0 * t_;
+    e_.drift_deg_h = drift_deg_h;
+  }
+  // A rest: the PDR's zero angular rate update re-estimates its bias, so that from now on it
+  // drifts at drift_deg_h, and reports the estimate's change (a drift that falls by D is an
+  // estimate that fell by D) and its variance.
+  void rest_rebias(double drift_deg_h, double bias_sigma_deg_h) {
+    vertical_bias_ -= (e_.drift_deg_h - drift_deg_h) * kDeg / 3600.0;
+    wander(drift_deg_h);
+    vertical_bias_variance_ = std::pow(bias_sigma_deg_h * kDeg / 3600.0, 2);
   }
   // The PDR corrects its own heading error by r (a rest): its heading jumps by r from now on.
   void rest_correction(double r) { offset_ += r; }
@@ -139,6 +155,8 @@ class Pdr {
   std::normal_distribution<double> noise_;
   double t_ = 0.0;
   double offset_ = 0.0;
+  double vertical_bias_ = 0.0;
+  double vertical_bias_variance_ = std::numeric_limits<double>::quiet_NaN();
   double last_heading_ = 0.0;
   bool started_ = false;
   double variance_;

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 #include <vector>
 
 #include "hde_test_walk.hpp"
@@ -347,6 +349,50 @@ TEST(HdeEliminator, RestCorrectionKeepsTheFusedHeading) {
   // The fused heading does not jump (the drift rate moves it by < 0.05 deg in 21 s).
   EXPECT_NEAR(wrap_pi(after - before) / kDeg, 0.0, 0.05);
   EXPECT_NEAR(wrap_pi(r.out.correction_rad - last.correction) / kDeg, 3.0, 0.05);
+}
+
+// The grid is learned with a PDR that does not drift; at a first stand nothing changes. Then
+// the gyro bias wanders (the PDR drifts at 100 deg/h) on a walk with no straight legs (loops
+// and S-curves), where HDE measures nothing. At a second stand the PDR's rest update finds
+// the bias and stops drifting. The bookkeeping alone (the residual falls by what the PDR's
+// estimate rose) turned the drift HDE never saw into one applied the other way; the rest's
+// measurement (the PDR's own bias variance, ABI 1.4) keeps the heading after the stand.
+TEST(HdeEliminator, ARestTellsTheDriftWhereNoLegDid) {
+  auto growth_after_rest = [](bool rest_update) {
+    HdeParams params = default_params();
+    params.rest_drift_update = rest_update;
+    HeadingDriftEliminator aid(params);
+    Host host(aid);
+    WalkErrors e;
+    Pdr pdr(e);
+    walk(rectangle_laps(0.0, 2), pdr, host);
+    EXPECT_TRUE(aid.grid().known());
+    auto stand = [&] {
+      pdrnav::hde::FootfallInput in = pdr.footfall(0.0, Path::kStride, 20.0);
+      in.rest = true;
+      return host.step(in, 0.0);
+    };
+    pdr.rest_rebias(0.0, 5.0);
+    stand();
+    pdr.wander(100.0);
+    Path curvy;
+    for (int k = 0; k < 3; ++k) curvy.arc(0, 2.5, 360).arc(0, 2.5, -360);
+    for (int i = 0; i < 60; ++i) curvy.dirs.push_back(25.0 * kDeg * std::sin(2.0 * std::numbers::pi * i / 12.0));
+    const std::uint64_t used = aid.statistics().strides_used;
+    walk(curvy, pdr, host);
+    EXPECT_EQ(aid.statistics().strides_used, used);  // nothing measured the wander
+    pdr.rest_rebias(0.0, 5.0);
+    const FootfallRecord at_rest = stand();
+    const double error_at_rest = wrap_pi(pdr.heading_error(at_rest.t) + at_rest.correction);
+    const FootfallRecord last = walk(curvy, pdr, host).back();
+    return std::abs(wrap_pi(pdr.heading_error(last.t) + last.correction - error_at_rest)) / kDeg;
+  };
+  const double with = growth_after_rest(true), without = growth_after_rest(false);
+  std::printf("[ figures  ] heading error gained on a curvy walk after a stand: %.2f deg with the rest's measurement, "
+              "%.2f deg without\n",
+              with, without);
+  EXPECT_LT(with, 1.0);
+  EXPECT_GT(without, 3.0);
 }
 
 TEST(HdeEliminator, AnotherAidSteeringTheHostIsFollowed) {

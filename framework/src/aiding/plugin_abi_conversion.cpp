@@ -52,6 +52,8 @@ pdrnav_footfall to_abi_footfall(const Footfall& f, double fused_heading, double 
   o.fused_heading_absolute = fused_absolute ? 1 : 0;
   o.rest_heading_correction_rad = f.rest_heading_correction_rad;
   copy3(o.rest_position_correction, f.rest_position_correction);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) o.gyro_bias_covariance[3 * r + c] = f.gyro_bias_covariance(r, c);
   return o;
 }
 

@@ -419,6 +419,7 @@ bool PdrCore::close_stance(bool next_stride) {
   ff.position_covariance = p.block<3, 3>(ErrorStateFilter::kPos, ErrorStateFilter::kPos);
   ff.heading_variance = p(ErrorStateFilter::kAtt + 2, ErrorStateFilter::kAtt + 2);
   ff.gyro_bias = gyro_bias_;
+  ff.gyro_bias_covariance = p.block<3, 3>(ErrorStateFilter::kGyroBias, ErrorStateFilter::kGyroBias);
   ff.accel_bias = accel_bias_;
   ff.rolling_height_m = rolling_height_;
   ff.rest_position_correction = rest_position_correction_;

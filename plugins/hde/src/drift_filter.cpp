@@ -84,6 +84,19 @@ void DriftFilter::update(double psi, double r, double age) {
   wrap_angles();
 }
 
+void DriftFilter::observe_drift(double d, double r) {
+  const Eigen::RowVector3d H(0.0, 1.0, 0.0);
+  const double S = P_(1, 1) + r;
+  const double nu = d - x_(1);
+  if (!(S > 0.0) || !std::isfinite(nu)) return;
+  const Eigen::Vector3d K = P_ * H.transpose() / S;
+  x_ += K * nu;
+  const Eigen::Matrix3d IKH = Eigen::Matrix3d::Identity() - K * H;
+  P_ = IKH * P_ * IKH.transpose() + K * r * K.transpose();
+  P_ = 0.5 * (P_ + P_.transpose());
+  wrap_angles();
+}
+
 void DriftFilter::inflate_correction_variance(double add) { P_(0, 0) += std::max(0.0, add); }
 
 void DriftFilter::wrap_angles() {

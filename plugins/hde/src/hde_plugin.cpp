@@ -1,6 +1,7 @@
 // The "hde" heading-aiding plugin: the ABI glue around HeadingDriftEliminator. Reads the
 // instance's params (every default with its reason below; docs/hde.md has the whole story),
 // turns footfalls into FootfallInput and the eliminator's output into a HEADING_CORRECTION.
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -107,14 +108,31 @@ hde::HdeParams read_params(const Host& h) {
   p.turn_noise_fraction = bounded(h, "turn_noise_pct", 1.0, 0.0, 100.0) / 100.0;
   // The PDR re-estimates its gyro bias in rests: its drift changes, so must the residual.
   p.follow_pdr_bias = h.boolean("follow_pdr_bias", true);
+  // A rest tells the PDR its bias: what drift is left is what the PDR still does not know.
+  p.rest_drift_update = h.boolean("rest_drift_update", true);
   return p;
+}
+
+// The body-frame direction of the world's up: the bottom row of the attitude (body -> ENU).
+std::array<double, 3> body_up(const pdrnav_footfall& f) {
+  const double w = f.attitude_wxyz[0], x = f.attitude_wxyz[1], y = f.attitude_wxyz[2], z = f.attitude_wxyz[3];
+  return {2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)};
 }
 
 // The vertical (up) component of the PDR's body-frame gyro bias: what turns its heading.
 double vertical_bias(const pdrnav_footfall& f) {
-  const double w = f.attitude_wxyz[0], x = f.attitude_wxyz[1], y = f.attitude_wxyz[2], z = f.attitude_wxyz[3];
-  return 2.0 * (x * z - w * y) * f.gyro_bias[0] + 2.0 * (y * z + w * x) * f.gyro_bias[1] +
-         (1.0 - 2.0 * (x * x + y * y)) * f.gyro_bias[2];
+  const auto u = body_up(f);
+  return u[0] * f.gyro_bias[0] + u[1] * f.gyro_bias[1] + u[2] * f.gyro_bias[2];
+}
+
+// Its variance u' P u (ABI 1.4); NaN from an older host.
+double vertical_bias_variance(const pdrnav_footfall& f) {
+  if (!pdrnav_has_field(&f, pdrnav_footfall, gyro_bias_covariance)) return std::numeric_limits<double>::quiet_NaN();
+  const auto u = body_up(f);
+  double v = 0.0;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) v += u[r] * f.gyro_bias_covariance[3 * r + c] * u[c];
+  return v;
 }
 
 class HdePlugin final : public pdrnav::sdk::HeadingAidPlugin {
@@ -148,6 +166,7 @@ class HdePlugin final : public pdrnav::sdk::HeadingAidPlugin {
     in.pdr_heading_rad = f.heading_rad;
     in.pdr_heading_variance_rad2 = f.heading_variance;
     in.pdr_vertical_gyro_bias_rad_s = vertical_bias(f);
+    in.pdr_vertical_gyro_bias_variance = vertical_bias_variance(f);
     in.fused_heading_rad = f.fused_heading_rad;
     in.fused_heading_variance_rad2 = f.fused_heading_variance_rad2;
     in.fused_absolute = pdrnav::sdk::fused_heading_absolute(f);

@@ -125,12 +125,24 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
     overridden = std::abs(wrap_pi(in.fused_heading_rad - (in.pdr_heading_rad + expected))) > kOverrideTolerance;
   }
 
+  // A rest measured the PDR's bias, so its drift is now what its own variance says; but only
+  // the bias: walking adds drift no rest sees (the gyros' scale and misalignment under the
+  // swing's rotations), and strides measured since the last rest saw it. So the rest is taken
+  // as a measurement of the residual (0, the PDR's variance) only where no stride was: there
+  // the shift below keeps a residual the filter never saw, and after the PDR removed that
+  // drift it was applied the other way (open hall: -114 deg/h after a stand, 15 deg of
+  // heading). Where strides measured it, the shift carries their knowledge across the rest.
+  const double bias_var = in.pdr_vertical_gyro_bias_variance;
+  const bool rest_measures = p_.rest_drift_update && active_ && in.rest && std::isfinite(bias_var) &&
+                             bias_var > 0.0 && stats_.strides_used == strides_at_rest_;
+  if (in.rest) strides_at_rest_ = stats_.strides_used;
   for (DriftFilter* f : {&filter_, &confirmed_}) {
     if (f == &confirmed_ && !filter_.has_leg()) continue;
     f->predict(in.dt_s, q);
     f->shift_drift(dd);
     // The PDR corrected its own past while the walker stood: the fused heading must not jump.
     f->shift_correction(-in.rest_heading_correction_rad);
+    if (rest_measures) f->observe_drift(0.0, bias_var);
   }
 
   const double direction = std::atan2(in.step_east_m, in.step_north_m);

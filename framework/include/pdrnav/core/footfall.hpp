@@ -36,6 +36,7 @@ struct Footfall {
   Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();  // m^2
   double heading_variance = 0.0;                                  // rad^2
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();            // estimated, rad/s
+  Eigen::Matrix3d gyro_bias_covariance = Eigen::Matrix3d::Zero();  // its covariance, (rad/s)^2, body
   Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();           // estimated, m/s^2
   double rolling_height_m = 0.0;   // sensor above the sole's rolling contact, estimated (error_state_filter.hpp)
 

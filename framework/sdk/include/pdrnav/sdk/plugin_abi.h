@@ -37,7 +37,7 @@
 #include <stdint.h>
 
 #define PDRNAV_ABI_MAJOR 1
-#define PDRNAV_ABI_MINOR 3 /* 1.1: site_field and config_path services, pdrnav_footfall.fused_heading_absolute; 1.2: per-sample attitude and stance; 1.3: plugin kinds, context classifiers */
+#define PDRNAV_ABI_MINOR 4 /* 1.1: site_field and config_path services, pdrnav_footfall.fused_heading_absolute; 1.2: per-sample attitude and stance; 1.3: plugin kinds, context classifiers; 1.4: pdrnav_footfall.gyro_bias_covariance */
 
 /* The one exported symbol. */
 #define PDRNAV_PLUGIN_ENTRY_NAME "pdrnav_plugin_entry"
@@ -191,6 +191,11 @@ typedef struct pdrnav_footfall {
    * heading subtracts it from the increment. */
   double rest_heading_correction_rad; /* clockwise */
   double rest_position_correction[3]; /* ENU, m */
+  /* --- ABI 1.4 --- */
+  /* The covariance of gyro_bias, (rad/s)^2, body, row-major. After a rest (the zero angular
+   * rate update saw the bias) its vertical part says how well the PDR now knows its own drift:
+   * an aid that tracks a residual drift can take that as a measurement. */
+  double gyro_bias_covariance[9];
 } pdrnav_footfall;
 
 /* One raw sample, after the sensor profile (SI, body FLU). Not extended in place: a minor

@@ -55,6 +55,8 @@ class DriftFilter {
   double correction_variance_at(double age_s) const {
     return P_(0, 0) - 2.0 * age_s * P_(0, 1) + age_s * age_s * P_(1, 1);
   }
+  // A direct measurement of d (variance r): after a rest, the PDR's own bias estimate.
+  void observe_drift(double d_rad_s, double r);
   // Admit more heading uncertainty (resuming after the building looked non-rectilinear).
   void inflate_correction_variance(double add_rad2);
 

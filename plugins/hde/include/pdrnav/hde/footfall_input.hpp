@@ -22,6 +22,8 @@ struct FootfallInput {
   // The PDR's estimated gyro bias about the world vertical (up, counter-clockwise, rad/s); NaN
   // when unknown. Its changes change the PDR's own drift rate.
   double pdr_vertical_gyro_bias_rad_s = std::numeric_limits<double>::quiet_NaN();
+  // Its variance, (rad/s)^2 (ABI 1.4); NaN when the host does not say.
+  double pdr_vertical_gyro_bias_variance = std::numeric_limits<double>::quiet_NaN();
   // The host's fused heading before this footfall's outputs, its variance, and whether an
   // aid's absolute heading has set it (else it is relative to the start).
   double fused_heading_rad = 0.0;

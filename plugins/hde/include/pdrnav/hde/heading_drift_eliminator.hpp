@@ -45,6 +45,10 @@ struct HdeParams {
   bool learn_in_shadow = false;    // learn the grid while inactive
   double turn_noise_fraction = 0.0;  // heading error gained per radian turned (1 sigma)
   bool follow_pdr_bias = true;       // carry the PDR's own bias changes into the drift rate
+  // After a rest (the PDR's zero angular rate update saw its bias) with no stride measured
+  // since the last one, measure the residual drift as 0 with the PDR's own vertical-bias
+  // variance (ABI 1.4; skipped without it).
+  bool rest_drift_update = true;
   StraightLegParams leg;
   DriftFilterParams filter;
 };
@@ -135,6 +139,7 @@ class HeadingDriftEliminator {
   bool started_ = false;
   double last_pdr_variance_ = 0.0;
   double last_bias_ = 0.0;
+  std::uint64_t strides_at_rest_ = 0;  // stats_.strides_used at the last rest
   bool have_bias_ = false;
   std::optional<double> last_output_;  // the correction we gave at the previous footfall
 
