@@ -72,26 +72,17 @@ double DriftFilter::innovation_variance(double r, double age) const {
 }
 
 void DriftFilter::update(double psi, double r, double age) {
-  const Eigen::RowVector3d H(-1.0, age, 1.0);
-  const double nu = innovation(psi, age);
+  apply(Eigen::RowVector3d(-1.0, age, 1.0), innovation(psi, age), r);
+}
+
+void DriftFilter::observe_drift(double d, double r) { apply(Eigen::RowVector3d(0.0, 1.0, 0.0), d - x_(1), r); }
+
+void DriftFilter::apply(const Eigen::RowVector3d& H, double nu, double r) {
   const double S = (H * P_ * H.transpose())(0, 0) + r;
   if (!(S > 0.0) || !std::isfinite(nu)) return;
   const Eigen::Vector3d K = P_ * H.transpose() / S;
   x_ += K * nu;
-  const Eigen::Matrix3d IKH = Eigen::Matrix3d::Identity() - K * H;
-  P_ = IKH * P_ * IKH.transpose() + K * r * K.transpose();
-  P_ = 0.5 * (P_ + P_.transpose());
-  wrap_angles();
-}
-
-void DriftFilter::observe_drift(double d, double r) {
-  const Eigen::RowVector3d H(0.0, 1.0, 0.0);
-  const double S = P_(1, 1) + r;
-  const double nu = d - x_(1);
-  if (!(S > 0.0) || !std::isfinite(nu)) return;
-  const Eigen::Vector3d K = P_ * H.transpose() / S;
-  x_ += K * nu;
-  const Eigen::Matrix3d IKH = Eigen::Matrix3d::Identity() - K * H;
+  const Eigen::Matrix3d IKH = Eigen::Matrix3d::Identity() - K * H;  // Joseph form
   P_ = IKH * P_ * IKH.transpose() + K * r * K.transpose();
   P_ = 0.5 * (P_ + P_.transpose());
   wrap_angles();

@@ -68,6 +68,8 @@ class DriftFilter {
   const Eigen::Matrix3d& covariance() const { return P_; }
 
  private:
+  // One scalar measurement: row H, innovation nu, noise variance r.
+  void apply(const Eigen::RowVector3d& H, double nu, double r);
   void wrap_angles();
   DriftFilterParams p_;
   Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
