@@ -122,8 +122,8 @@ TEST_F(AutoDeployment, BuildingWithWingsAndAnAtrium) {
 // aligned on its first 5 m, by more than 0.1 points).
 TEST_F(AutoDeployment, OpenHallCrossedDiagonally) {
   calibrate_on_a_previous_walk("open-hall");
-  // Eight seeds: before HDE took what a rest tells of the drift, seeds 5, 6 and 8 were worse
-  // than PDR-only by up to 0.32 points of mean (docs/hde.md).
+  // Eight seeds: before HDE took what a rest tells of the drift, seeds 5-8 were worse than
+  // PDR-only by up to 0.32 points of mean or 1.19 of max (docs/hde.md).
   for (int seed : {1, 2, 3, 4, 5, 6, 7, 8}) {
     const std::string sim = simulate("open-hall", seed);
     warm_start();
