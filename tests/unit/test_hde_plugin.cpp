@@ -7,6 +7,8 @@
 #include <dlfcn.h>
 
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <map>
 #include <numbers>
@@ -150,7 +152,7 @@ TEST_F(HdePluginTest, EveryParamIsReadInCreate) {
                           "spread_deg", "min_stride_m", "max_stride_interval_s", "stride_sigma_deg", "path_sigma_deg",
                           "gate_sigmas", "max_refusals", "resume_legs", "learn_legs", "learn_in_shadow",
                           "curvature_window_m", "curvature_sigmas", "drift_prior_deg_h", "drift_walk_deg_h_sqrt_s",
-                          "turn_noise_pct", "follow_pdr_bias"})
+                          "turn_noise_pct", "follow_pdr_bias", "rest_drift_update"})
     EXPECT_TRUE(host_.asked.count(key)) << key;
 }
 
@@ -199,4 +201,46 @@ TEST_F(HdePluginTest, FootfallsBecomeHeadingCorrectionsOnceTheGridIsKnown) {
   EXPECT_EQ(values["state"], 3.0);  // snapping
   EXPECT_GE(values["snaps"], 1.0);
   d_->destroy(inst);
+}
+
+// ABI 1.4: after a rest, the PDR's vertical-bias variance (u' P u, u the body's up; here the
+// foot is level, so P's z-z) becomes HDE's drift sigma when no stride had measured the drift.
+// A footfall from a 1.3 host stops before gyro_bias_covariance: nothing is read, nothing
+// changes.
+TEST_F(HdePluginTest, ARestTakesThePdrsBiasVarianceFromAnAbi14Footfall) {
+  auto drift_sigma_after_rest = [&](std::uint32_t footfall_size) {
+    pdrnav_instance* inst = create();
+    EXPECT_NE(inst, nullptr);
+    if (!inst) return std::nan("");
+    EXPECT_EQ(d_->set_active(inst, 1), PDRNAV_OK);
+    pdrnav_footfall f{};
+    f.struct_size = footfall_size;
+    f.attitude_wxyz[0] = 1.0;
+    f.heading_variance = 1e-4;
+    f.fused_heading_variance_rad2 = 1e-4;
+    const double sigma = 5.0 * kDeg / 3600.0;  // 5 deg/h
+    f.gyro_bias_covariance[0] = f.gyro_bias_covariance[4] = 1e-6;
+    f.gyro_bias_covariance[8] = sigma * sigma;
+    pdrnav_heading_output out{};
+    for (int i = 0; i < 3; ++i) {
+      f.index = static_cast<std::uint64_t>(i);
+      f.t = 1.1 * (i + 1) + (i == 2 ? 20.0 : 0.0);
+      f.dt_since_last = i == 2 ? 21.1 : 1.1;
+      f.step[1] = i == 2 ? 0.0 : 1.3;
+      f.rest_position_correction[1] = i == 2 ? 0.02 : 0.0;  // the walker stood: a rest update
+      host_.t = f.t;
+      out = pdrnav_heading_output{};
+      out.struct_size = sizeof out;
+      EXPECT_EQ(d_->on_footfall(inst, &f, nullptr, &out), PDRNAV_OK);
+    }
+    double value = std::nan("");
+    for (uint32_t i = 0; i < out.value_count; ++i)
+      if (std::string(out.values[i].name) == "drift_sigma_deg_h") value = out.values[i].value;
+    d_->destroy(inst);
+    return value;
+  };
+  const double v14 = drift_sigma_after_rest(sizeof(pdrnav_footfall));
+  const double v13 = drift_sigma_after_rest(static_cast<std::uint32_t>(offsetof(pdrnav_footfall, gyro_bias_covariance)));
+  EXPECT_NEAR(v14, 5.0, 0.1);
+  EXPECT_GT(v13, 50.0);  // the prior (drift_prior_deg_h), grown a little
 }
