@@ -70,16 +70,20 @@ struct Walker {
     in.dt_s = 1.0;
     in.pdr_heading_increment_rad = turn_rad;
     in.has_mag = true;
-    in.mag_body_uT = G * (R.transpose() * b_enu) + h + noise_uT * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    auto reading = [&] {
+      return Eigen::Vector3d(G * (R.transpose() * b_enu) + h + noise_uT * Eigen::Vector3d(n(rng), n(rng), n(rng)));
+    };
+    in.mag_body_uT = reading();
     if (!navigated) return in;
     const Eigen::Vector3d v = R * (accel_bias_true - accel_bias_estimate) / 9.80665;
     const Eigen::Vector3d phi(-v.y(), v.x(), 0.0);
-    const Eigen::Quaterniond attitude(Eigen::AngleAxisd(phi.norm(), -phi.normalized()) * R);
+    const Eigen::Matrix3d tilt_error =
+        phi.norm() > 0.0 ? Eigen::AngleAxisd(phi.norm(), -phi.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
+    const Eigen::Quaterniond attitude(tilt_error * R);
     in.footfall_attitude = attitude;
     in.accel_bias_mps2 = accel_bias_estimate;
     for (int k = 0; k < 4; ++k)
-      in.stance_readings.push_back(
-          {G * (R.transpose() * b_enu) + h + noise_uT * Eigen::Vector3d(n(rng), n(rng), n(rng)), attitude});
+      in.stance_readings.push_back({reading(), attitude});
     return in;
   }
 };
