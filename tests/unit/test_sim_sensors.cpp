@@ -348,3 +348,43 @@ TEST(SimScenario, FootprintErrorsNameFileLineAndKey) {
   EXPECT_NE(kind.find("fp.yaml:3: anomalies[0].footprint"), std::string::npos) << kind;
   EXPECT_EQ(message("{type: dipole_field, context: indoor, footprint: steps, density_per_m2: 100}"), "no error");
 }
+
+// meta.json is the truth a bias estimate is scored against; it is written after the walk, when
+// the Gauss-Markov state has wandered away from where it started (it once wrote that end state
+// as the t = 0 one). The start and end biases must be those the samples carry then.
+TEST(SimSensors, TruthRecordsTheBiasAtTheStartAndAtTheEndOfTheWalk) {
+  const Scenario sc = Scenario::parse(R"(
+imu:
+  gyro: {noise_deg_sqrt_h: 0, bias_turn_on_deg_h: 360, bias_instability_deg_h: 360, bias_correlation_s: 20,
+         lsb_deg_s: 0, scale_factor_ppm: 0, misalignment_deg: 0}
+  accel: {noise_ug_sqrt_hz: 0, bias_instability_mg: 5, bias_correlation_s: 20, lsb_mg: 0, scale_factor_ppm: 0, misalignment_deg: 0}
+gait: {start_still_s: 120, end_still_s: 1}
+segments: [{type: stop, duration_s: 1}]
+)",
+                                      "wander.yaml");
+  SimulationOptions o;
+  o.seed = 5;
+  WalkSimulator sim(sc, o);
+  const ImuErrorModel::Triad& g = sim.imu_errors().gyro();
+  const ImuErrorModel::Triad& a = sim.imu_errors().accel();
+  const Eigen::Vector3d g_start = g.turn_on_bias + g.initial_instability, a_start = a.turn_on_bias + a.initial_instability;
+  SimSample s;
+  Eigen::Vector3d g_first = Eigen::Vector3d::Zero(), a_first = g_first, g_last = g_first, a_last = g_first;
+  bool first = true;
+  while (sim.next(s)) {
+    g_last = s.measured.gyro - s.ideal.gyro;
+    a_last = s.measured.accel - s.ideal.accel;
+    if (first) g_first = g_last, a_first = a_last, first = false;
+  }
+  // One 5-ms step of a 20-s process moves each axis by 2.2 % of its sigma (1 sigma): 0.1 is ~4 sigma of the norm.
+  EXPECT_LT((g_first - g_start).norm(), 0.1 * g.spec.bias_instability_sigma);
+  EXPECT_LT((a_first - a_start).norm(), 0.1 * a.spec.bias_instability_sigma);
+  EXPECT_LT((g_last - g.bias()).norm(), 1e-12);
+  EXPECT_LT((a_last - a.bias()).norm(), 1e-12);
+  EXPECT_GT((g_last - g_first).norm(), 0.3 * g.spec.bias_instability_sigma);  // six correlation times: it moved
+
+  const std::string meta = SimulationWriter::meta_json(sim, SimulationSummary{});
+  EXPECT_NE(meta.find("\"initial_instability_rad_s\""), std::string::npos);
+  EXPECT_NE(meta.find("\"final_bias_rad_s\""), std::string::npos);
+  EXPECT_NE(meta.find("\"final_bias_mps2\""), std::string::npos);
+}

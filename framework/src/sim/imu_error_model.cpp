@@ -15,6 +15,7 @@ void draw(ImuErrorModel::Triad& tr, RandomSource& rng) {
     // Start the Gauss-Markov process in its steady state (the sensor has been on a while).
     tr.instability[i] = rng.gaussian(tr.spec.bias_instability_sigma);
   }
+  tr.initial_instability = tr.instability;
 }
 
 }  // namespace

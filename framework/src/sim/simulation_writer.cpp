@@ -77,7 +77,10 @@ void triad(JsonWriter& w, const char* key, const ImuErrorModel::Triad& t, bool g
   w.key(key).begin_object();
   w.field("noise_density_" + s + "_sqrt_hz", t.spec.noise_density);
   vec(w, ("turn_on_bias_" + s).c_str(), t.turn_on_bias);
-  vec(w, ("initial_instability_" + s).c_str(), t.instability);  // state at t = 0 (then a Gauss-Markov walk)
+  // The Gauss-Markov state at t = 0 and, since this is written after the walk, the whole bias
+  // at its last sample: a bias estimate is scored against the bias of its own time.
+  vec(w, ("initial_instability_" + s).c_str(), t.initial_instability);
+  vec(w, ("final_bias_" + s).c_str(), t.bias());
   w.field("bias_instability_sigma_" + s, t.spec.bias_instability_sigma);
   w.field("bias_correlation_s", t.spec.bias_correlation_s);
   w.field("bias_random_walk_" + s + "_sqrt_s", t.spec.bias_random_walk);

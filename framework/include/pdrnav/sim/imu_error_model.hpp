@@ -19,6 +19,7 @@ class ImuErrorModel {
     Eigen::Matrix3d gain = Eigen::Matrix3d::Identity();  // I + scale + misalignment
     Eigen::Vector3d turn_on_bias = Eigen::Vector3d::Zero();
     Eigen::Vector3d instability = Eigen::Vector3d::Zero();  // current Gauss-Markov state
+    Eigen::Vector3d initial_instability = Eigen::Vector3d::Zero();  // its state at t = 0
     Eigen::Vector3d random_walk = Eigen::Vector3d::Zero();  // current random-walk state
     std::uint64_t saturated = 0;                            // samples clipped on any axis
     Eigen::Vector3d bias() const { return turn_on_bias + instability + random_walk; }
