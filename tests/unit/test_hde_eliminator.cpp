@@ -214,6 +214,33 @@ TEST(HdeEliminator, BuildingOrientationIsLearnedFromTheFirstLegs) {
   EXPECT_EQ(r.back().out.state, HdeState::snapping);
 }
 
+// The heading is best known where a leg begins (at the door, the magnetometer's last fix) and
+// drifts along it: a 120-m first corridor at 150 deg/h ends 4 deg off. The grid takes each
+// leg's direction at its start, fitted with the drift along it; a mean over the leg would be
+// its middle's, 2 deg off (and a mean-based grid was, 1.9 deg here).
+// The heading is best known where a leg begins (at the door, the magnetometer's last fix) and
+// drifts along it: a 120-m first corridor at 150 deg/h ends 4 deg off. The grid takes each
+// leg's direction at its start, fitted with the drift along it; a mean over the leg would be
+// its middle's, 2 deg off: the mean-based grid was 2.7-3.5 deg off on seeds 1-5, this one is
+// 0.8-1.6 (the second leg, 25 m walked 4 deg off with a 2.2-deg sigma, pulls by its weight).
+TEST(HdeEliminator, TheGridTakesALongLegsDirectionWhereItBegan) {
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    HeadingDriftEliminator aid(default_params());
+    Host host(aid);
+    WalkErrors e;
+    e.drift_deg_h = 150.0;
+    e.heading_walk_deg2_s = 0.05;
+    e.seed = seed;
+    Pdr pdr(e);
+    Path p;
+    p.straight(35, 120).corner(35, 125).straight(125, 25);
+    const std::vector<FootfallRecord> r = walk(p, pdr, host);
+    ASSERT_TRUE(aid.grid().known()) << seed;
+    EXPECT_NEAR(wrap_pi(aid.grid().reference_rad() - 35.0 * kDeg) / kDeg, 0.0, 1.8) << seed;
+    EXPECT_GT(std::abs(pdr.heading_error(r.back().t)) / kDeg, 4.0);  // the drift was there to mislead
+  }
+}
+
 TEST(HdeEliminator, LegsAlongOneDirectionDoNotMakeAGrid) {
   // A long straight split by stops, and the way back: no second direction, no grid.
   HeadingDriftEliminator aid(default_params());

@@ -136,8 +136,9 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
   const bool rest_measures = p_.rest_drift_update && active_ && in.rest && std::isfinite(bias_var) &&
                              bias_var > 0.0 && stats_.strides_used == strides_at_rest_;
   if (in.rest) strides_at_rest_ = stats_.strides_used;
-  for (DriftFilter* f : {&filter_, &confirmed_}) {
+  for (DriftFilter* f : {&filter_, &confirmed_, &leg_fit_}) {
     if (f == &confirmed_ && !filter_.has_leg()) continue;
+    if (f == &leg_fit_ && !leg_fit_id_) continue;
     f->predict(in.dt_s, q);
     f->shift_drift(dd);
     // The PDR corrected its own past while the walker stood: the fused heading must not jump.
@@ -210,17 +211,35 @@ void HeadingDriftEliminator::update_grid_reference(const FootfallInput& in) {
   }
 }
 
+// A leg's direction for learning the grid. The heading is best known where the leg began (at
+// the door, the magnetometer's last fix) and drifts along it; a mean over the leg would take
+// the drift of its middle into the grid (a 120-m corridor at 150 deg/h: 1.7 deg). So a copy
+// of the filter, taken while it follows the host, fits the leg's direction together with the
+// drift along it (theta = psi + c - d age, DriftFilter): theta is the direction at the leg's
+// start, with the host's variance of then and what the fitted drift leaves uncertain.
 void HeadingDriftEliminator::offer_for_learning(const FootfallInput& in) {
-  if (!detector_.straight()) return;
-  if (curve_cooldown_) return;
+  if (!detector_.straight() || curve_cooldown_) {
+    leg_fit_id_.reset();
+    return;
+  }
   const auto& run = detector_.run();
-  double mean = 0.0;
-  for (const LegStride& s : run) mean += s.direction_rad;
-  mean /= static_cast<double>(run.size());
-  const double variance = sq(p_.path_sigma_rad) + sq(p_.leg.stride_sigma_rad) / static_cast<double>(run.size()) +
-                          in.fused_heading_variance_rad2;
-  if (grid_.offer_leg(run.front().id, mean + filter_.correction_rad(), variance, in.fused_absolute))
+  const double r = sq(p_.leg.stride_sigma_rad);
+  if (leg_fit_id_ != run.front().id) {
+    leg_fit_ = filter_;
+    leg_fit_.start_leg_from_stride(run.front().direction_rad, r, in.t_s - run.front().t_s);
+    leg_fit_id_ = run.front().id;
+    leg_fit_next_ = run.front().id + 1;
+  }
+  for (const LegStride& s : run) {
+    if (s.id < leg_fit_next_) continue;
+    leg_fit_.update(s.direction_rad, r, in.t_s - s.t_s);
+    leg_fit_next_ = s.id + 1;
+  }
+  const double variance = sq(p_.path_sigma_rad) + leg_fit_.covariance()(2, 2);
+  if (grid_.offer_leg(run.front().id, leg_fit_.theta_rad(), variance, in.fused_absolute)) {
     last_event_ = "grid learned";
+    leg_fit_id_.reset();
+  }
 }
 
 void HeadingDriftEliminator::grid_step(const FootfallInput& in, HdeOutput& out, LegBreak brk) {

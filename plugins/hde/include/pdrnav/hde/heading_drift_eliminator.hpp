@@ -130,6 +130,11 @@ class HeadingDriftEliminator {
   // back to it and what the bend's first strides did is undone.
   DriftFilter filter_;
   DriftFilter confirmed_;
+  // Grid learning: a leg's direction, fitted with the drift along it from the correction the
+  // host had when the leg began (see offer_for_learning).
+  DriftFilter leg_fit_;
+  std::optional<std::uint64_t> leg_fit_id_;  // first stride of the leg it fits
+  std::uint64_t leg_fit_next_ = 0;           // first stride id it has not measured
   StraightLegDetector detector_;
   DominantDirections grid_;
   HdeStatistics stats_;
