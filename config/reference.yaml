@@ -135,6 +135,7 @@ pdr:
 #       clean_dip_deg: 2.0       #   |dip - IGRF dip| at or below: a clean stride, deg
 #       clean_strides: 20        #   window for outdoor (out of unknown: disturbed_strides)
 #       clean_fraction: 0.9      #   of it clean: outdoor
+#       exit_clean_run: 12       #   or, leaving indoor / tunnel, this many clean strides in a row
 #       disturbed_strides: 10    #   window for indoor / tunnel
 #       disturbed_fraction: 0.5  #   of it disturbed: indoor or tunnel, by the path:
 #       straight_path_m: 50      #   a tunnel is this much path turning at most

@@ -157,6 +157,9 @@ TEST_F(AutoDeployment, TunnelsWithBends) {
                   agreement(a, "outdoor"));
       EXPECT_LE(json_number(a, "max_pct"), bound.at(scenario)) << scenario << " " << seed;
       EXPECT_GE(agreement(a, "tunnel"), 0.95) << scenario << " " << seed;
+      // Out of the portal: 12 clean strides in a row end the tunnel (92-94 % with the 20-stride
+      // window alone, which took about 26 s against the 20 s the scoring leaves out).
+      EXPECT_GE(agreement(a, "outdoor"), 0.95) << scenario << " " << seed;
       fs::remove_all(sim);
     }
   }

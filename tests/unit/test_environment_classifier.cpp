@@ -67,6 +67,12 @@ TEST(EnvironmentClassifier, DisturbedWithCornersIsIndoor) {
   // A clean patch of 10 strides inside does not make it outdoor (the long window).
   w.context = "indoor";
   for (int i = 0; i < 10; ++i) EXPECT_NE(w.stride(0.5, 0.5).context, "outdoor");
+  // Disturbed strides end the run; then 11 clean in a row are not enough, the 12th is (out of
+  // the door, long before the 20-stride window is 90 % clean).
+  for (int i = 0; i < 10; ++i) w.stride(12.0, 5.0);
+  for (int i = 0; i < 11; ++i) EXPECT_NE(w.stride(0.5, 0.5).context, "outdoor") << i;
+  EXPECT_EQ(w.stride(0.5, 0.5).context, "outdoor");
+  EXPECT_NE(w.last.reason.find("12 strides in a row"), std::string::npos) << w.last.reason;
 }
 
 TEST(EnvironmentClassifier, DisturbedAndStraightForTheWindowIsATunnelEvenOnAGentleBend) {

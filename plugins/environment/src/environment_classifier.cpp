@@ -56,6 +56,7 @@ Proposal EnvironmentClassifier::update(const StrideEvidence& e) {
   const std::size_t keep = std::max(p_.clean_strides, p_.disturbed_strides) * 4;
   while (field_.size() > keep) field_.pop_front();
   without_reference_ = f == Field::none ? without_reference_ + 1 : 0;
+  if (f != Field::none) clean_run_ = f == Field::clean ? clean_run_ + 1 : 0;
 
   // The path: walked direction of each real stride, unwrapped.
   rest_correction_rad_ += e.rest_heading_correction_rad;
@@ -92,6 +93,10 @@ Proposal EnvironmentClassifier::update(const StrideEvidence& e) {
     out.context = "outdoor";
     out.confidence = *clean;
     out.reason = "field and dip match the site's on " + percent(*clean) + " of the strides";
+  } else if (established && e.current_context != "outdoor" && clean_run_ >= p_.exit_clean_run) {
+    out.context = "outdoor";
+    out.confidence = 1.0;
+    out.reason = "field and dip match the site's on the last " + std::to_string(clean_run_) + " strides in a row";
   } else if (disturbed && *disturbed >= p_.disturbed_fraction) {
     if (turn.rad > max_turn) {
       out.context = "indoor";

@@ -30,6 +30,7 @@ env::ClassifierParameters read_parameters(const pdrnav::sdk::Host& h) {
   p.clean_dip_deg = positive("clean_dip_deg", p.clean_dip_deg, 90.0);
   p.clean_strides = count("clean_strides", p.clean_strides);
   p.clean_fraction = positive("clean_fraction", p.clean_fraction, 1.0);
+  p.exit_clean_run = count("exit_clean_run", p.exit_clean_run);
   p.disturbed_strides = count("disturbed_strides", p.disturbed_strides);
   p.disturbed_fraction = positive("disturbed_fraction", p.disturbed_fraction, 1.0);
   p.straight_path_m = positive("straight_path_m", p.straight_path_m, 10000.0);

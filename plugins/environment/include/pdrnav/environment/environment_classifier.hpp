@@ -9,7 +9,8 @@
 //    error| p90 0.3 %, |dip error| p90 0.3 deg); steel in buildings and rails in tunnels move
 //    them by several percent and degrees. The thresholds are the magnetometer module's own
 //    disturbance thresholds (4 %, 2 deg), so "clean" means what the heading module trusts.
-//  - Clean on almost every stride of a long window: outdoor. Disturbed on most strides of a
+//  - Clean on almost every stride of a long window, or leaving a disturbed place on a run of
+//    clean strides longer than any such place shows: outdoor. Disturbed on most strides of a
 //    short window: indoor or tunnel, told apart by the path: a tunnel is one long straight
 //    path (no more than max_path_turn_deg of heading change over straight_path_m; a 300 m
 //    radius bend turns 9.5 deg in 50 m), a building has corners.
@@ -30,6 +31,11 @@ struct ClassifierParameters {
   double clean_dip_deg = 2.0;          // |dip error| at or below: clean
   std::size_t clean_strides = 20;      // window for "outdoor" (about 28 m; out of "unknown": disturbed_strides)
   double clean_fraction = 0.9;         // of it clean: outdoor (a manhole cover spoils 2-3 strides)
+  // Clean strides in a row that end a disturbed context sooner than that window: no more than
+  // 2 come in a row inside the simulated buildings' steel and rebar, 7 along a tunnel's
+  // rails; 12 (about 16 m) is over both with room, and with the hysteresis fits in the 20 s
+  // after a change that scoring leaves out.
+  std::size_t exit_clean_run = 12;
   std::size_t disturbed_strides = 10;  // window for "indoor"/"tunnel" (about 14 m)
   double disturbed_fraction = 0.5;     // of it disturbed
   double straight_path_m = 50.0;       // a tunnel: this much path without a turn...
@@ -81,6 +87,7 @@ class EnvironmentClassifier {
   ClassifierParameters p_;
   std::deque<Field> field_;                       // newest last
   std::size_t without_reference_ = 0;             // strides in a row without evidence
+  std::size_t clean_run_ = 0;                     // clean strides in a row (those without evidence skipped)
   struct PathPoint {
     double distance_m;
     double direction_rad;  // unwrapped
