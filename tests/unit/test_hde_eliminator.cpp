@@ -188,6 +188,30 @@ TEST(HdeEliminator, RefusalsSuspendThenAlignedLegsResume) {
   EXPECT_LT(std::abs(leg_error(r, r.size() - 10, r.size())) / kDeg, 1.0);
 }
 
+// A round promenade of 30 m radius in a rectilinear building turns 2.5 deg a stride: its
+// pieces pass as legs for a few strides, off the grid, before the spread test ends them.
+// Three such pieces once suspended HDE, and with the heading drifting while suspended the
+// building's legs never lined up again. Off-grid legs count only from twice a leg's strides.
+TEST(HdeEliminator, APromenadesCurveDoesNotSuspendTheGrid) {
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    HeadingDriftEliminator aid(default_params());
+    Host host(aid);
+    WalkErrors e;
+    e.drift_deg_h = 60.0;
+    e.seed = seed;
+    Pdr pdr(e);
+    Path p;
+    p.straight(35, 30).corner(35, 125).straight(125, 30);
+    for (int k = 0; k < 3; ++k) p.arc(125 + 120 * k, 30, 120);
+    p.straight(125, 40).corner(125, 215).straight(215, 30);
+    const std::vector<FootfallRecord> r = walk(p, pdr, host);
+    ASSERT_TRUE(aid.grid().known()) << seed;
+    EXPECT_FALSE(aid.suspended()) << seed;
+    EXPECT_GT(measured_between(r, r.size() - 20, r.size()), 0) << seed;
+    EXPECT_LT(std::abs(leg_error(r, r.size() - 15, r.size())) / kDeg, 1.5) << seed;
+  }
+}
+
 TEST(HdeEliminator, BuildingOrientationIsLearnedFromTheFirstLegs) {
   HeadingDriftEliminator aid(default_params());
   Host host(aid);

@@ -333,8 +333,12 @@ void HeadingDriftEliminator::classify_leg(double t, HdeOutput& out) {
   if (std::abs(near.offset_rad) > p_.max_leg_error_rad) {
     // Left alone. A leg off the grid is as much a sign of a non-rectilinear area as a
     // refused one: in a row they suspend the corrections, so that an open hall's occasional
-    // diagonal that happens to line up is not snapped.
-    if (!leg_counted_) {
+    // diagonal that happens to line up is not snapped. It counts once it has twice the
+    // strides that make a leg: the pieces of a tight curve (a 30-m radius turns 2.5 deg a
+    // stride) pass as legs for a few strides before the spread or the curve test ends them,
+    // and three of them in one round promenade suspended a rectilinear building's HDE for
+    // good (an unseen mall scenario: lost lock, 7.5 deg of heading by the exit).
+    if (!leg_counted_ && run.size() >= 2 * p_.leg.window_strides) {
       ++stats_.legs_off_grid;
       leg_counted_ = true;
       if (suspended_)
