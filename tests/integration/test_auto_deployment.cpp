@@ -118,6 +118,31 @@ TEST_F(AutoDeployment, BuildingWithWingsAndAnAtrium) {
   }
 }
 
+// Two more buildings (stop 25), each of which exposed an HDE fault: the mall's 120-m first
+// corridor (the grid once took its drifted middle) and round promenade (its pieces once
+// suspended HDE for good), the office's short corridors, rooms and 60-s wait. Max <= 0.7 %
+// as for the building above. The mall's exit passes its steel, which starts the classifier's
+// clean run again: outdoor agreement 86 %, overall 94 % (docs/contexts.md, known limits).
+TEST_F(AutoDeployment, MallAndOfficeBuildings) {
+  for (const char* scenario : {"mall", "office"}) {
+    calibrate_on_a_previous_walk(scenario);
+    for (int seed : {2, 3}) {
+      const std::string sim = simulate(scenario, seed);
+      warm_start();
+      const std::string a = run(sim, "auto.yaml", "auto");
+      const std::string pdr = run_pdr_only(sim);
+      std::printf("[ figures  ] %s seed %d: auto mean %.3f %% max %.3f %%, agreement outdoor %.3f indoor %.3f; "
+                  "PDR-only (aligned) mean %.3f %% max %.3f %%\n",
+                  scenario, seed, json_number(a, "mean_pct"), json_number(a, "max_pct"), agreement(a, "outdoor"),
+                  agreement(a, "indoor"), json_number(pdr, "mean_pct"), json_number(pdr, "max_pct"));
+      EXPECT_LE(json_number(a, "max_pct"), 0.7) << scenario << " " << seed;
+      EXPECT_GE(agreement(a, "indoor"), 0.95) << scenario << " " << seed;
+      EXPECT_GE(agreement(a, "outdoor"), std::string(scenario) == "mall" ? 0.85 : 0.95) << scenario << " " << seed;
+      fs::remove_all(sim);
+    }
+  }
+}
+
 // Diagonal crossings of an open hall: HDE must leave them alone (no worse than PDR-only,
 // aligned on its first 5 m, by more than 0.1 points).
 TEST_F(AutoDeployment, OpenHallCrossedDiagonally) {
