@@ -265,6 +265,39 @@ TEST(HdeEliminator, TheGridTakesALongLegsDirectionWhereItBegan) {
   }
 }
 
+// With an absolute heading (the magnetometer's fix at the door), one straight leg of
+// first_leg_m (30 m) makes the grid, its direction fitted at its start: a long first corridor
+// is snapped from there on instead of drifting until a second direction is walked. Not before
+// 30 m (an entrance hall's diagonal is shorter), and never in a frame relative to the start
+// (LegsAlongOneDirectionDoNotMakeAGrid).
+TEST(HdeEliminator, AnAbsoluteHeadingAndOneLongLegMakeTheGrid) {
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    HeadingDriftEliminator aid(default_params());
+    Host host(aid);
+    host.set_absolute(true);
+    WalkErrors e;
+    e.drift_deg_h = 150.0;
+    e.seed = seed;
+    Pdr pdr(e);
+    Path corridor;
+    corridor.straight(35, 180);
+    std::vector<FootfallRecord> r;
+    double known_at_m = -1.0;
+    for (std::size_t i = 0; i < corridor.dirs.size(); ++i) {
+      r.push_back(host.step(pdr.footfall(corridor.dirs[i]), corridor.dirs[i]));
+      if (known_at_m < 0 && aid.grid().known()) known_at_m = (i + 1) * Path::kStride;
+    }
+    ASSERT_TRUE(aid.grid().known()) << seed;
+    EXPECT_EQ(aid.grid().source(), GridSource::first_leg);
+    EXPECT_GE(known_at_m, 30.0) << seed;
+    EXPECT_LT(known_at_m, 40.0) << seed;
+    EXPECT_NEAR(wrap_pi(aid.grid().reference_rad() - 35.0 * kDeg) / kDeg, 0.0, 1.0) << seed;
+    // The corridor's end is held (the PDR alone is over 5 deg off there).
+    EXPECT_GT(std::abs(pdr.heading_error(r.back().t)) / kDeg, 5.0);
+    EXPECT_LT(std::abs(leg_error(r, r.size() - 20, r.size())) / kDeg, 1.5) << seed;
+  }
+}
+
 TEST(HdeEliminator, LegsAlongOneDirectionDoNotMakeAGrid) {
   // A long straight split by stops, and the way back: no second direction, no grid.
   HeadingDriftEliminator aid(default_params());

@@ -150,7 +150,7 @@ TEST_F(HdePluginTest, EveryParamIsReadInCreate) {
   ASSERT_EQ(create_error(), "");
   for (const char* key : {"mode", "grid_deg", "building_heading_deg", "max_leg_error_deg", "window_strides",
                           "spread_deg", "min_stride_m", "max_stride_interval_s", "stride_sigma_deg", "path_sigma_deg",
-                          "gate_sigmas", "max_refusals", "resume_legs", "learn_legs", "learn_in_shadow",
+                          "gate_sigmas", "max_refusals", "resume_legs", "learn_legs", "first_leg_m", "learn_in_shadow",
                           "curvature_window_m", "curvature_sigmas", "drift_prior_deg_h", "drift_walk_deg_h_sqrt_s",
                           "turn_noise_pct", "follow_pdr_bias", "rest_drift_update"})
     EXPECT_TRUE(host_.asked.count(key)) << key;

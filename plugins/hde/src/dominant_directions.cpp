@@ -17,6 +17,7 @@ const char* to_string(GridSource s) {
     case GridSource::none: return "none";
     case GridSource::configured: return "configured";
     case GridSource::learned: return "learned";
+    case GridSource::first_leg: return "one long leg";
   }
   return "?";
 }

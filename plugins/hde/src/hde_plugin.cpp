@@ -88,6 +88,9 @@ hde::HdeParams read_params(const Host& h) {
   // Two agreeing legs, in different directions (90 or 180 deg apart): one could be the
   // diagonal of an entrance hall, and legs along one direction agree modulo any grid.
   p.learn_legs = count(h, "learn_legs", 2, 1, 8);
+  // With an absolute heading, one straight leg of 30 m makes the grid: longer than an
+  // entrance hall's diagonal, and long enough (23 s) for the drift to matter along it.
+  p.first_leg_m = bounded(h, "first_leg_m", 30.0, 0.0, 10000.0);
   // Inactive usually means outdoors, where straight legs follow streets, not this building.
   p.learn_in_shadow = h.boolean("learn_in_shadow", false);
   // 60 m of strides resolve a 1000-m-radius bend (0.057 deg/m) at 3 sigma of the fit alone

@@ -239,6 +239,19 @@ void HeadingDriftEliminator::offer_for_learning(const FootfallInput& in) {
   if (grid_.offer_leg(run.front().id, leg_fit_.theta_rad(), variance, in.fused_absolute)) {
     last_event_ = "grid learned";
     leg_fit_id_.reset();
+    return;
+  }
+  // Where the heading is absolute (the magnetometer's fix at the door), one long straight leg
+  // is a corridor of the building: an entrance hall's diagonal is shorter than first_leg_m.
+  // Waiting for a second direction would let the heading drift along it unchecked (a 180-m
+  // hospital corridor at 200 deg/h: 6 deg). Its direction, with the walker's path scatter,
+  // must be good to half of max_leg_error_deg (1 sigma), or the later legs would lie at the
+  // edge of the grid's tolerance.
+  if (in.fused_absolute && p_.first_leg_m > 0.0 && run.back().distance_m >= p_.first_leg_m &&
+      variance <= sq(p_.max_leg_error_rad / 2.0)) {
+    grid_.set_reference(leg_fit_.theta_rad(), GridSource::first_leg, true);
+    last_event_ = "grid from one long leg";
+    leg_fit_id_.reset();
   }
 }
 

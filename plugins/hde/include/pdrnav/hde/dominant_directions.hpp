@@ -8,14 +8,16 @@
 //     spacing, their circular mean modulo the spacing (each weighted by the inverse of its
 //     direction variance, which includes the fused heading's own uncertainty then, so the
 //     early legs of a relative frame count most). The learned grid belongs to the frame it
-//     was learned in (absolute or relative to the start).
+//     was learned in (absolute or relative to the start);
+//  3. one long leg (HdeParams::first_leg_m), only while the fused heading is absolute: the
+//     corridor walked from the door, its direction fitted at its start.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 namespace pdrnav::hde {
 
-enum class GridSource { none, configured, learned };
+enum class GridSource { none, configured, learned, first_leg };
 const char* to_string(GridSource s);
 
 struct DominantDirectionsParams {

@@ -42,6 +42,7 @@ struct HdeParams {
                                    // (grid); strides refused in a row end a stretch (straight-path)
   std::size_t resume_legs = 3;     // lined-up legs in a row that end the suspension
   std::size_t learn_legs = 2;      // agreeing legs that define a learned grid
+  double first_leg_m = 30.0;       // with an absolute heading, one straight leg this long does (0: never)
   bool learn_in_shadow = false;    // learn the grid while inactive
   double turn_noise_fraction = 0.0;  // heading error gained per radian turned (1 sigma)
   bool follow_pdr_bias = true;       // carry the PDR's own bias changes into the drift rate
