@@ -1,8 +1,8 @@
 # Scenario "hospital": an outdoor approach with a calibration circle, ~13 min in a hospital
 # whose 180-m corridors run at 48 deg to north, with wards off them, a 45-s wait, then out
 # and on. Catches a heading aid that waits for a second corridor direction while the first
-# corridor drifts (found in stop 25: 6.5 deg by its end), and shows the classifier's limit on
-# corridors longer than 100 m (read as tunnel there, docs/contexts.md).
+# corridor drifts (found in stop 25: 6.5 deg by its end), or a classifier that calls a long
+# corridor a tunnel (it did after 100 m until stop 25, docs/contexts.md).
 # Building frame of the waypoints: +y along 48 deg, origin where each waypoints segment starts.
 # Schema: see short.yaml's header and docs/simulator.md.
 name: hospital

@@ -121,11 +121,10 @@ TEST_F(AutoDeployment, BuildingWithWingsAndAnAtrium) {
 // Three more buildings (stop 25), which exposed HDE faults: the mall's 120-m first corridor
 // (the grid once took its drifted middle) and round promenade (its pieces once suspended HDE
 // for good), the hospital's 180-m corridors (no grid until a second direction: 6.5 deg of
-// drift first), the office's short corridors, rooms and 60-s wait. Max <= 0.7 % as for the
-// building above, but the hospital's 0.75 %: its corridors read as a tunnel after 100 m, and
-// straight-path mode holds the heading it enters with (indoor agreement 67 %, a known limit,
-// docs/contexts.md). The mall's exit passes its steel, which starts the classifier's clean
-// run again: outdoor agreement 86 %.
+// drift first; and read as a tunnel after 100 m until the classifier let a corridor on the
+// grid stay indoor), the office's short corridors, rooms and 60-s wait. Max <= 0.7 % as for
+// the building above. The mall's exit passes its steel, which starts the classifier's clean
+// run again: outdoor agreement 86 % (docs/contexts.md, known limits).
 TEST_F(AutoDeployment, MallHospitalAndOfficeBuildings) {
   for (const char* scenario : {"mall", "hospital", "office"}) {
     const std::string name = scenario;
@@ -139,8 +138,8 @@ TEST_F(AutoDeployment, MallHospitalAndOfficeBuildings) {
                   "PDR-only (aligned) mean %.3f %% max %.3f %%\n",
                   scenario, seed, json_number(a, "mean_pct"), json_number(a, "max_pct"), agreement(a, "outdoor"),
                   agreement(a, "indoor"), json_number(pdr, "mean_pct"), json_number(pdr, "max_pct"));
-      EXPECT_LE(json_number(a, "max_pct"), name == "hospital" ? 0.75 : 0.7) << scenario << " " << seed;
-      EXPECT_GE(agreement(a, "indoor"), name == "hospital" ? 0.65 : 0.95) << scenario << " " << seed;
+      EXPECT_LE(json_number(a, "max_pct"), 0.7) << scenario << " " << seed;
+      EXPECT_GE(agreement(a, "indoor"), 0.95) << scenario << " " << seed;
       EXPECT_GE(agreement(a, "outdoor"), name == "mall" ? 0.85 : 0.95) << scenario << " " << seed;
       fs::remove_all(sim);
     }

@@ -19,6 +19,7 @@ struct Walker {
   EnvironmentClassifier c;
   double heading_rad = 0.0;
   std::string context = "unknown";
+  bool on_grid = false;  // a grid-mode HDE snapping the current leg
   Proposal last;
 
   // One 1.4-m stride in the current heading; field error and dip error as given (nullopt:
@@ -35,6 +36,7 @@ struct Walker {
     e.field_error_pct = field_pct;
     e.dip_error_deg = dip_deg;
     e.current_context = context;
+    e.on_building_grid = on_grid;
     last = c.update(e);
     return last;
   }
@@ -89,6 +91,27 @@ TEST(EnvironmentClassifier, DisturbedAndStraightForTheWindowIsATunnelEvenOnAGent
   }
   EXPECT_EQ(indoor, 0);
   EXPECT_GT(tunnel, 380);
+}
+
+// Indoors, a long straight that HDE snaps to the building's grid is a corridor (a hospital's
+// are 180 m): it stays indoor. The same straight without a grid under it reads as a tunnel
+// after straight_path_indoor_m (100 m).
+TEST(EnvironmentClassifier, AStraightOnTheBuildingsGridIsACorridor) {
+  for (bool grid : {true, false}) {
+    Walker w;
+    w.context = "indoor";
+    for (int i = 0; i < 30; ++i) w.stride(12.0, 5.0, i % 8 == 7 ? 90.0 : 0.0);
+    w.on_grid = grid;
+    int tunnel = 0;
+    for (int i = 0; i < 130; ++i) tunnel += w.stride(12.0, 5.0).context == "tunnel";  // 182 m
+    if (grid) {
+      EXPECT_EQ(tunnel, 0);
+      EXPECT_EQ(w.last.context, "indoor");
+      EXPECT_NE(w.last.reason.find("building's grid"), std::string::npos) << w.last.reason;
+    } else {
+      EXPECT_GT(tunnel, 50);
+    }
+  }
 }
 
 TEST(EnvironmentClassifier, ARestCorrectionOfThePdrHeadingIsNoCorner) {

@@ -102,6 +102,10 @@ Proposal EnvironmentClassifier::update(const StrideEvidence& e) {
       out.context = "indoor";
       out.confidence = *disturbed;
       out.reason = "disturbed on " + percent(*disturbed) + " of the strides, with corners";
+    } else if (turn.full && e.current_context == "indoor" && e.on_building_grid) {
+      out.context = "indoor";
+      out.confidence = *disturbed;
+      out.reason = "disturbed on " + percent(*disturbed) + " of the strides, a straight corridor on the building's grid";
     } else if (turn.full) {
       out.context = "tunnel";
       out.confidence = *disturbed;

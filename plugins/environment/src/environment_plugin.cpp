@@ -62,6 +62,14 @@ class EnvironmentPlugin final : public pdrnav::sdk::ContextClassifierPlugin {
       e.field_error_pct = mag->value("field_error_pct");
       e.dip_error_deg = mag->value("dip_error_deg");
     }
+    // A grid-mode HDE snapping the current leg (state 3, docs/hde.md) says the building's grid
+    // holds here.
+    for (std::size_t i = 0; i < reports.size(); ++i) {
+      const pdrnav::sdk::AidReport r = reports[i];
+      const auto dominant = r.value("dominant_deg");
+      if (r.active() && r.type() == "hde" && r.value("state") == 3.0 && dominant && std::isfinite(*dominant))
+        e.on_building_grid = true;
+    }
     const env::Proposal p = classifier_.update(e);
     pdrnav::sdk::ContextProposal out = pdrnav::sdk::ContextProposal::of(p.context, p.confidence, p.reason);
     out.values = p.values;

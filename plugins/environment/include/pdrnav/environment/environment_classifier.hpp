@@ -13,7 +13,9 @@
 //    clean strides longer than any such place shows: outdoor. Disturbed on most strides of a
 //    short window: indoor or tunnel, told apart by the path: a tunnel is one long straight
 //    path (no more than max_path_turn_deg of heading change over straight_path_m; a 300 m
-//    radius bend turns 9.5 deg in 50 m), a building has corners.
+//    radius bend turns 9.5 deg in 50 m), a building has corners; and indoors, a straight that
+//    a grid-mode HDE is snapping to the building's grid is a corridor (hospitals have 180-m
+//    ones).
 //  - Without a reference (no magnetometer, no site, not calibrated yet) nothing can be said
 //    from the field: after a window of such strides the proposal is `unknown`, and the
 //    deployment decides what `unknown` activates.
@@ -56,6 +58,9 @@ struct StrideEvidence {
   std::optional<double> field_error_pct;
   std::optional<double> dip_error_deg;
   std::string current_context;  // the host's
+  // An active grid-mode HDE is snapping this stride's leg to the building's dominant
+  // directions: a long straight here is one of the building's corridors, not a tunnel.
+  bool on_building_grid = false;
 };
 
 struct Proposal {
