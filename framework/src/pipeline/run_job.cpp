@@ -71,6 +71,16 @@ std::vector<std::string> run_warnings(const RunRequest& req, const RunSummary& s
                   s.pdr.aligned_at_t);
     w.push_back(buf);
   }
+  if (s.late_absolute) {
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "the heading became absolute only at t = %.1f s, after %.0f m walked in the frame of the start "
+                  "(pdr.alignment.initial_heading_deg): the track's headings before it read %.1f deg too %s; give "
+                  "the initial heading, or start outdoors with the magnetometer's calibration circle",
+                  s.late_absolute->t, s.late_absolute->distance_m, std::abs(s.late_absolute->turn_deg),
+                  s.late_absolute->turn_deg > 0 ? "low" : "high");
+    w.push_back(line);
+  }
   if (s.pdr.slow_motions)
     w.push_back(u(s.pdr.slow_motions) + " stances ended by a slow motion of the foot (not still: raised or slid)");
   if (s.samples_not_passed) w.push_back(u(s.samples_not_passed) + " samples of over-long strides not passed to the aids");

@@ -142,6 +142,15 @@ const TrackPoint* WalkerNavigator::on_footfall() {
     wanted_heading_rad_.reset();
   }
   const double total = heading_offset_rad_ == 0.0 ? correction : angles::wrap_pi(correction + heading_offset_rad_);
+  if (h && h->absolute && !was_absolute_) {
+    // A calibration circle at the start takes some 20-40 m; beyond kLateAbsoluteM the track
+    // walked so far is in the wrong frame, and the user should know (run_job's warning).
+    was_absolute_ = true;
+    if (track_.distance_m() >= kLateAbsoluteM)
+      totals_.late_absolute = RunSummary::LateAbsolute{f.t, track_.distance_m(),
+                                                       angles::wrap_pi(total - last_total_) * 180.0 / std::numbers::pi};
+  }
+  last_total_ = total;
   if (h) return &track_.add(f, total, variance, h->source, h->context, h->absolute);
   return &track_.add(f, total);
 }

@@ -3,6 +3,7 @@
 // live walker's status.
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -61,6 +62,15 @@ struct RunSummary {
   double mount_yaw_deg = 0.0;
   std::uint64_t mount_yaw_strides = 0;
   bool mount_yaw_fixed = false;
+  // Where an absolute heading first set the track's heading, when the walk had gone a long way
+  // in the frame relative to the start before it (a walk that starts indoors): the track up
+  // to then is turned from the world's by the frame's change there.
+  struct LateAbsolute {
+    double t = 0.0;
+    double distance_m = 0.0;  // walked before, relative to the start
+    double turn_deg = 0.0;    // how far the frame turned (clockwise)
+  };
+  std::optional<LateAbsolute> late_absolute;
   // One line each for what a user should know about this run (skipped rows, timing faults,
   // a clipping gyro, an alignment in motion, no stance at all, ...): the text summary and
   // --json both carry them.

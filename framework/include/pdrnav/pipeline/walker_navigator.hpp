@@ -99,6 +99,11 @@ class WalkerNavigator {
   std::uint64_t samples_ = 0, points_ = 0;
   double first_t_ = 0.0, last_t_ = 0.0;
   double heading_offset_rad_ = 0.0;           // set_heading(): added to the fused correction
+  // The first absolute heading after this much walking in the relative frame is worth a
+  // warning (RunSummary::late_absolute).
+  static constexpr double kLateAbsoluteM = 50.0;
+  bool was_absolute_ = false;
+  double last_total_ = 0.0;  // the track's heading correction at the previous footfall
   std::optional<double> wanted_heading_rad_;  // set_heading() due at the next footfall
   std::optional<std::string> pending_context_;  // a command made before the fusion existed
 };
