@@ -50,6 +50,16 @@ int measured_between(const std::vector<FootfallRecord>& r, std::size_t from, std
 
 }  // namespace
 
+namespace {
+// A PDR that drifts at drift_deg_h, its noise drawn from seed.
+WalkErrors drifting(double drift_deg_h, unsigned seed) {
+  WalkErrors e;
+  e.drift_deg_h = drift_deg_h;
+  e.seed = seed;
+  return e;
+}
+}  // namespace
+
 TEST(HdeEliminator, RectilinearWalkWithConstantDriftStaysOnTheGrid) {
   // 22 laps (2.2 km, 31 min) with a 30 deg/h drift: 15.5 deg uncorrected at the end.
   HeadingDriftEliminator aid(default_params());
@@ -196,10 +206,7 @@ TEST(HdeEliminator, APromenadesCurveDoesNotSuspendTheGrid) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
     HeadingDriftEliminator aid(default_params());
     Host host(aid);
-    WalkErrors e;
-    e.drift_deg_h = 60.0;
-    e.seed = seed;
-    Pdr pdr(e);
+    Pdr pdr(drifting(60.0, seed));
     Path p;
     p.straight(35, 30).corner(35, 125).straight(125, 30);
     for (int k = 0; k < 3; ++k) p.arc(125 + 120 * k, 30, 120);
@@ -251,10 +258,8 @@ TEST(HdeEliminator, TheGridTakesALongLegsDirectionWhereItBegan) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
     HeadingDriftEliminator aid(default_params());
     Host host(aid);
-    WalkErrors e;
-    e.drift_deg_h = 150.0;
+    WalkErrors e = drifting(150.0, seed);
     e.heading_walk_deg2_s = 0.05;
-    e.seed = seed;
     Pdr pdr(e);
     Path p;
     p.straight(35, 120).corner(35, 125).straight(125, 25);
@@ -275,10 +280,7 @@ TEST(HdeEliminator, AnAbsoluteHeadingAndOneLongLegMakeTheGrid) {
     HeadingDriftEliminator aid(default_params());
     Host host(aid);
     host.set_absolute(true);
-    WalkErrors e;
-    e.drift_deg_h = 150.0;
-    e.seed = seed;
-    Pdr pdr(e);
+    Pdr pdr(drifting(150.0, seed));
     Path corridor;
     corridor.straight(35, 180);
     std::vector<FootfallRecord> r;
