@@ -350,7 +350,7 @@ void HeadingDriftEliminator::classify_leg(double t, HdeOutput& out) {
     // strides that make a leg: the pieces of a tight curve (a 30-m radius turns 2.5 deg a
     // stride) pass as legs for a few strides before the spread or the curve test ends them,
     // and three of them in one round promenade suspended a rectilinear building's HDE for
-    // good (an unseen mall scenario: lost lock, 7.5 deg of heading by the exit).
+    // good (config/scenarios/mall.yaml: lost lock, 7.5 deg of heading by the exit).
     if (!leg_counted_ && run.size() >= 2 * p_.leg.window_strides) {
       ++stats_.legs_off_grid;
       leg_counted_ = true;
