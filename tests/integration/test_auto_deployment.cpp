@@ -224,19 +224,25 @@ TEST_F(AutoDeployment, TrailStaysOutdoor) {
 // the frame of the conventional initial heading. The run says so, with how far the frame
 // turned; a calibration circle at the start (every scenario above, the trail cold) does not.
 TEST_F(AutoDeployment, ALateAbsoluteHeadingIsWarnedAbout) {
-  const fs::path scenario = dir_ / "late.yaml";
-  std::ofstream(scenario) << "name: late\nsite: {lat_deg: 47.0, lon_deg: 8.0, alt_m: 400, date: 2026-03-01}\n"
-                             "start_heading_deg: 100\n"
-                             "segments:\n"
+  site_ = "47.0,8.0,400,2026-03-01";
+  // A walk heading 100 deg with these segments, simulated and run cold with auto.yaml; the
+  // run's --json.
+  auto walk = [&](const std::string& name, const std::string& segments) {
+    const fs::path scenario = dir_ / (name + ".yaml");
+    std::ofstream(scenario) << "name: " << name
+                            << "\nsite: {lat_deg: 47.0, lon_deg: 8.0, alt_m: 400, date: 2026-03-01}\n"
+                               "start_heading_deg: 100\nsegments:\n"
+                            << segments;
+    const std::string sim = (dir_ / name).string();
+    capture("simulate --scenario " + scenario.string() + " --output " + sim + " --seed 1 --json");
+    fs::remove(calibration_);
+    return capture("run --config " + (dir_ / "auto.yaml").string() + " --input " + sim + "/imu.csv --output " + sim +
+                   "/auto.csv --site=" + site_ + " --no-progress --json");
+  };
+  const std::string r = walk("late",
                              "  - {type: straight, length_m: 70}\n"
                              "  - {type: circle, radius_m: 3, turns: 1, direction: right}\n"
-                             "  - {type: straight, length_m: 30}\n";
-  const std::string sim = (dir_ / "late").string();
-  capture("simulate --scenario " + scenario.string() + " --output " + sim + " --seed 1 --json");
-  site_ = "47.0,8.0,400,2026-03-01";
-  const std::string track = sim + "/auto.csv";
-  const std::string r = capture("run --config " + (dir_ / "auto.yaml").string() + " --input " + sim + "/imu.csv --output " +
-                                track + " --site=" + site_ + " --no-progress --json");
+                             "  - {type: straight, length_m: 30}\n");
   const auto at = r.find("the heading became absolute only at t = ");
   ASSERT_NE(at, std::string::npos) << r;
   const std::string line = r.substr(at, r.find('"', at) - at);
@@ -244,18 +250,10 @@ TEST_F(AutoDeployment, ALateAbsoluteHeadingIsWarnedAbout) {
   EXPECT_NE(line.find("deg too low"), std::string::npos) << line;  // body x was given 0 deg; it pointed at 100
   const auto deg = line.find("read ") + 5;
   EXPECT_NEAR(std::stod(line.substr(deg)), 100.0, 10.0) << line;
-  fs::remove(calibration_);
   // Started outdoors with the circle first: no such warning.
-  const fs::path circle_first = dir_ / "circle.yaml";
-  std::ofstream(circle_first) << "name: circle\nsite: {lat_deg: 47.0, lon_deg: 8.0, alt_m: 400, date: 2026-03-01}\n"
-                                 "start_heading_deg: 100\n"
-                                 "segments:\n"
-                                 "  - {type: circle, radius_m: 3, turns: 1, direction: right}\n"
-                                 "  - {type: straight, length_m: 100}\n";
-  const std::string sim2 = (dir_ / "circle").string();
-  capture("simulate --scenario " + circle_first.string() + " --output " + sim2 + " --seed 1 --json");
-  const std::string r2 = capture("run --config " + (dir_ / "auto.yaml").string() + " --input " + sim2 +
-                                 "/imu.csv --output " + sim2 + "/auto.csv --site=" + site_ + " --no-progress --json");
+  const std::string r2 = walk("circle",
+                              "  - {type: circle, radius_m: 3, turns: 1, direction: right}\n"
+                              "  - {type: straight, length_m: 100}\n");
   EXPECT_EQ(r2.find("became absolute only"), std::string::npos) << r2;
 }
 

@@ -46,6 +46,7 @@ void HeadingDriftEliminator::set_active(bool active) {
   active_ = active;
   reset_leg();
   detector_.reset();
+  leg_fit_id_.reset();  // its leg went with the detector's run
   last_output_.reset();
   if (!active) pending_seed_.reset();
 }
