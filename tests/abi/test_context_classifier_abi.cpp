@@ -150,7 +150,8 @@ class Offset : public HeadingAid {
   const std::string& type() const override { return name_; }
   void seed(double, double) override {}
   void set_active(bool) override {}
-  HeadingOutput on_footfall(const Footfall&, std::span<const NavigatedSample>, double, double, bool) override {
+  HeadingOutput on_footfall(const Footfall&, std::span<const NavigatedSample>, double, double, bool,
+                            std::span<const AidReport>) override {
     HeadingOutput o;
     o.kind = HeadingOutput::Kind::heading_correction;
     o.heading_rad = rad_;

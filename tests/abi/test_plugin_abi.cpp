@@ -155,7 +155,7 @@ TEST(PluginAbi, NullPluginSaysNothing) {
   EXPECT_EQ(aids[0]->type(), "null");
   aids[0]->seed(0.5, 0.01);  // NULL seed / set_active are optional hooks
   aids[0]->set_active(true);
-  const auto out = aids[0]->on_footfall(some_footfall(), {}, 1.0, 0.01, false);
+  const auto out = aids[0]->on_footfall(some_footfall(), {}, 1.0, 0.01, false, {});
   EXPECT_EQ(out.kind, HeadingOutput::Kind::none);
   ASSERT_EQ(out.values.size(), 1u);
   EXPECT_EQ(out.values[0].first, "footfalls");
@@ -168,7 +168,7 @@ TEST(PluginAbi, FixedOffsetReturnsItsCorrection) {
   aids[0]->set_active(true);
   aids[0]->seed(90 * kDeg, 0.01);
   const std::vector<NavigatedSample> samples(7);
-  const auto out = aids[0]->on_footfall(some_footfall(), samples, 1.0, 0.01, false);
+  const auto out = aids[0]->on_footfall(some_footfall(), samples, 1.0, 0.01, false, {});
   EXPECT_EQ(out.kind, HeadingOutput::Kind::heading_correction);
   EXPECT_NEAR(out.heading_rad, -10 * kDeg, 1e-12);  // wrapped to (-pi, pi]
   EXPECT_NEAR(out.variance_rad2, 4 * kDeg * kDeg, 1e-15);
@@ -184,7 +184,7 @@ TEST(PluginAbi, NanOutputIsAnErrorNamingTheInstance) {
   auto aids = load(one_instance("wild", "      library: " + fixture("misbehaving") + "\n      params: {mode: nan}\n"));
   ASSERT_EQ(aids.size(), 1u);
   try {
-    aids[0]->on_footfall(some_footfall(), {}, 0.0, 0.01, false);
+    aids[0]->on_footfall(some_footfall(), {}, 0.0, 0.01, false, {});
     FAIL() << "NaN accepted";
   } catch (const PluginError& e) {
     EXPECT_EQ(e.instance(), "wild");
@@ -195,13 +195,13 @@ TEST(PluginAbi, NanOutputIsAnErrorNamingTheInstance) {
 
 TEST(PluginAbi, InfiniteVarianceIsAnError) {
   auto aids = load(one_instance("wild", "      library: " + fixture("misbehaving") + "\n      params: {mode: inf_variance}\n"));
-  EXPECT_THROW(aids[0]->on_footfall(some_footfall(), {}, 0.0, 0.01, false), PluginError);
+  EXPECT_THROW(aids[0]->on_footfall(some_footfall(), {}, 0.0, 0.01, false, {}), PluginError);
 }
 
 TEST(PluginAbi, ExceptionsInCallsBecomeErrorsWithTheirMessage) {
   auto aids = load(one_instance("wild", "      library: " + fixture("misbehaving") + "\n      params: {mode: throw}\n"));
   try {
-    aids[0]->on_footfall(some_footfall(), {}, 0.0, 0.01, false);
+    aids[0]->on_footfall(some_footfall(), {}, 0.0, 0.01, false, {});
     FAIL() << "a throwing on_footfall passed";
   } catch (const PluginError& e) {
     EXPECT_HAS(std::string(e.what()), "heading aid 'wild'");
@@ -243,7 +243,7 @@ TEST(PluginAbi, InstancesOfOneLibraryShareOneHandleInAnyDestructionOrder) {
     EXPECT_EQ(lib.use_count(), 2);  // only the instances hold it
     aids[order].reset();
     HeadingAid& survivor = *aids[1 - order];
-    const auto out = survivor.on_footfall(some_footfall(), {}, 0.0, 0.01, false);
+    const auto out = survivor.on_footfall(some_footfall(), {}, 0.0, 0.01, false, {});
     EXPECT_NEAR(out.heading_rad, (order == 0 ? 2 : 1) * kDeg, 1e-12);
     EXPECT_FALSE(lib.expired());
     aids.clear();

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -88,13 +89,43 @@ TEST(PluginIsolation, LibrariesRunIsolatedByDefaultBuiltInsInProcess) {
   const std::vector<NavigatedSample> samples(5);
   l.aids[1]->seed(90 * kDeg, 0.01);
   l.aids[2]->seed(90 * kDeg, 0.01);
-  const auto a = l.aids[1]->on_footfall(footfall(3), samples, 1.0, 0.01, false);
-  const auto b = l.aids[2]->on_footfall(footfall(3), samples, 1.0, 0.01, false);
+  const auto a = l.aids[1]->on_footfall(footfall(3), samples, 1.0, 0.01, false, {});
+  const auto b = l.aids[2]->on_footfall(footfall(3), samples, 1.0, 0.01, false, {});
   EXPECT_EQ(a.kind, b.kind);
   EXPECT_EQ(a.heading_rad, b.heading_rad);
   EXPECT_EQ(a.variance_rad2, b.variance_rad2);
   EXPECT_EQ(a.status, b.status);
   EXPECT_EQ(a.values, b.values);
+}
+
+double value_of(const HeadingOutput& o, const std::string& name) {
+  for (const auto& [n, v] : o.values)
+    if (n == name) return v;
+  return -999.0;
+}
+
+TEST(PluginIsolation, AnAidHearsWhatTheAidsBeforeItSaidInProcessAndIsolated) {
+  // The aid_output service (ABI 1.5): each instance is handed the outputs of those before it
+  // at this footfall, in the order of aiding.instances; in a child process as in-process.
+  auto l = load("    first:\n      type: fixed-offset\n      params: {offset_deg: 3, heard: second}\n"
+                "    second:\n      type: fixed-offset\n      params: {offset_deg: 5, heard: first}\n"
+                "    third:\n      type: fixed-offset\n      isolation: process\n      params: {offset_deg: 7, heard: second}\n"
+                "    fourth:\n      type: fixed-offset\n      isolation: process\n      params: {offset_deg: 9, heard: none}\n");
+  ASSERT_EQ(l.aids.size(), 4u);
+  ASSERT_NE(dynamic_cast<IsolatedHeadingAid*>(l.aids[2].get()), nullptr);
+  std::vector<HeadingOutput> out(4);
+  std::vector<AidReport> reports(4);
+  for (std::size_t i = 0; i < 4; ++i) {
+    out[i] = l.aids[i]->on_footfall(footfall(3), {}, 1.0, 0.01, false, std::span<const AidReport>(reports.data(), i));
+    reports[i] = {&l.aids[i]->instance_name(), &l.aids[i]->type(), true, &out[i]};
+  }
+  EXPECT_TRUE(std::isnan(value_of(out[0], "heard_offset_deg")));  // second speaks after it
+  EXPECT_EQ(value_of(out[1], "heard_offset_deg"), 3.0);
+  EXPECT_EQ(value_of(out[2], "heard_offset_deg"), 5.0);           // across the process boundary
+  EXPECT_TRUE(std::isnan(value_of(out[3], "heard_offset_deg")));  // no such instance
+  // Outside on_footfall nothing is heard: the next footfall starts afresh.
+  const auto again = l.aids[1]->on_footfall(footfall(4), {}, 1.0, 0.01, false, {});
+  EXPECT_TRUE(std::isnan(value_of(again, "heard_offset_deg")));
 }
 
 TEST(PluginIsolation, IsolationAndTimeoutAreValidated) {
@@ -143,8 +174,8 @@ TEST_P(HostileInstance, IsDisabledWithAReasonAndTheCallerGoesOn) {
   ASSERT_NE(iso, nullptr);
   HeadingAid& aid = *l.aids[0];
   aid.set_active(true);
-  EXPECT_EQ(aid.on_footfall(footfall(39), {}, 0.0, 0.01, false).kind, HeadingOutput::Kind::heading_correction);
-  const auto out = aid.on_footfall(footfall(40), {}, 0.0, 0.01, false);
+  EXPECT_EQ(aid.on_footfall(footfall(39), {}, 0.0, 0.01, false, {}).kind, HeadingOutput::Kind::heading_correction);
+  const auto out = aid.on_footfall(footfall(40), {}, 0.0, 0.01, false, {});
   EXPECT_EQ(out.kind, HeadingOutput::Kind::none);
   const std::string why = aid.disabled_reason();
   EXPECT_HAS(why, GetParam().reason);
@@ -156,7 +187,7 @@ TEST_P(HostileInstance, IsDisabledWithAReasonAndTheCallerGoesOn) {
   // From now on it says nothing, at once, and seed/set_active are no-ops.
   aid.seed(0.0, 0.01);
   aid.set_active(false);
-  EXPECT_EQ(aid.on_footfall(footfall(41), {}, 0.0, 0.01, false).kind, HeadingOutput::Kind::none);
+  EXPECT_EQ(aid.on_footfall(footfall(41), {}, 0.0, 0.01, false, {}).kind, HeadingOutput::Kind::none);
   EXPECT_EQ(l.logged.size(), 1u);
 }
 
@@ -173,7 +204,7 @@ TEST(PluginIsolation, ContractErrorsStayErrorsAndTheChildLives) {
   ASSERT_NE(iso, nullptr);
   for (int i = 0; i < 2; ++i) {
     try {
-      iso->on_footfall(footfall(3), {}, 0.0, 0.01, false);
+      iso->on_footfall(footfall(3), {}, 0.0, 0.01, false, {});
       FAIL() << "a throwing on_footfall passed";
     } catch (const PluginError& e) {
       EXPECT_EQ(e.instance(), "wild");

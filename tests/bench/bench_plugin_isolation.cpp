@@ -26,7 +26,7 @@ void footfalls(benchmark::State& state, const char* isolation) {
   Footfall f;
   for (auto _ : state) {
     ++f.index;
-    benchmark::DoNotOptimize(aid->on_footfall(f, samples, 0.0, 0.01, false));
+    benchmark::DoNotOptimize(aid->on_footfall(f, samples, 0.0, 0.01, false, {}));
   }
   state.SetItemsProcessed(state.iterations());
 }

@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "pdrnav/aiding/context_manager.hpp"
 #include "pdrnav/aiding/heading_fusion.hpp"
@@ -23,8 +25,11 @@ class ScriptedAid : public HeadingAid {
     ++seeds;
   }
   void set_active(bool a) override { active = a; }
-  HeadingOutput on_footfall(const Footfall&, std::span<const NavigatedSample>, double, double, bool) override {
+  HeadingOutput on_footfall(const Footfall&, std::span<const NavigatedSample>, double, double, bool,
+                            std::span<const AidReport> earlier) override {
     ++calls;
+    heard.clear();
+    for (const AidReport& r : earlier) heard.push_back(*r.instance + (r.active ? "+" : "-") + std::to_string(r.output->heading_rad));
     HeadingOutput o;
     o.kind = kind_;
     o.heading_rad = value_;
@@ -34,6 +39,7 @@ class ScriptedAid : public HeadingAid {
   double seeded_heading = -1, seeded_variance = -1;
   int seeds = 0, calls = 0;
   bool active = false;
+  std::vector<std::string> heard;  // the earlier aids at the last footfall: name, active, heading
 
  private:
   std::string name_, type_ = "scripted";
@@ -148,6 +154,22 @@ TEST(ContextManager, CommandOverridesTheClassifierUntilAuto) {
   EXPECT_EQ(m.current(), "indoor");
   EXPECT_THROW(m.set_timeline(parse_context_timeline("0:autox"), 0.0), std::invalid_argument);
   EXPECT_NO_THROW(m.request("auto"));
+}
+
+TEST(HeadingFusion, EachAidHearsTheAidsBeforeItAtThisFootfall) {
+  std::vector<std::unique_ptr<HeadingAid>> aids;
+  aids.push_back(std::make_unique<ScriptedAid>("a", HeadingOutput::Kind::heading_correction, 0.25));
+  aids.push_back(std::make_unique<ScriptedAid>("b", HeadingOutput::Kind::heading_correction, 0.5));
+  aids.push_back(std::make_unique<ScriptedAid>("c", HeadingOutput::Kind::heading_correction, 0.75));
+  std::vector<ScriptedAid*> s;
+  for (auto& a : aids) s.push_back(static_cast<ScriptedAid*>(a.get()));
+  ContextManager m(two_contexts());
+  HeadingFusion fusion(std::move(aids), std::move(m));
+  fusion.on_footfall(footfall(1, 30), {});
+  EXPECT_TRUE(s[0]->heard.empty());
+  EXPECT_EQ(s[1]->heard, std::vector<std::string>{"a+" + std::to_string(0.25)});
+  // This footfall's outputs, with the context's active flags (c is in no context).
+  EXPECT_EQ(s[2]->heard, (std::vector<std::string>{"a+" + std::to_string(0.25), "b-" + std::to_string(0.5)}));
 }
 
 TEST(HeadingFusion, AppliesTheActiveAidAndSeedsAtHandover) {

@@ -55,11 +55,6 @@ std::string HeadingFusion::classifier_disabled_reason() const {
 void HeadingFusion::classify(const Footfall& f, std::span<const NavigatedSample> samples, double fused_heading,
                              double variance) {
   if (!classifier_ || !classifier_broke_.empty()) return;
-  const auto& active = contexts_.active_instances();
-  reports_.resize(aids_.size());
-  for (std::size_t i = 0; i < aids_.size(); ++i)
-    reports_[i] = {&aids_[i]->instance_name(), &aids_[i]->type(),
-                   std::find(active.begin(), active.end(), aids_[i]->instance_name()) != active.end(), &outputs_[i]};
   try {
     proposal_ = classifier_->classify(f, samples, reports_,
                                       {contexts_.current(), contexts_.automatic(), fused_heading, variance, fused_.absolute});
@@ -71,6 +66,14 @@ void HeadingFusion::classify(const Footfall& f, std::span<const NavigatedSample>
     proposal_.status = "disabled: " + classifier_broke_;
   }
   contexts_.set_proposal(proposal_.context, proposal_.confidence);
+}
+
+void HeadingFusion::point_reports() {
+  const auto& active = contexts_.active_instances();
+  reports_.resize(aids_.size());
+  for (std::size_t i = 0; i < aids_.size(); ++i)
+    reports_[i] = {&aids_[i]->instance_name(), &aids_[i]->type(),
+                   std::find(active.begin(), active.end(), aids_[i]->instance_name()) != active.end(), &outputs_[i]};
 }
 
 void HeadingFusion::activate_current(double fused_heading, double variance) {
@@ -102,10 +105,14 @@ const FusedHeading& HeadingFusion::on_footfall(const Footfall& f, std::span<cons
     fused_.context = contexts_.current();
   }
 
-  // A disabled aid keeps the output it was disabled with: none, "disabled: why".
+  // A disabled aid keeps the output it was disabled with: none, "disabled: why". Each aid
+  // hears what the aids configured before it said at this footfall (aid_output, ABI 1.5).
+  point_reports();
   for (std::size_t i = 0; i < aids_.size(); ++i)
-    guarded(i, f.t,
-            [&] { outputs_[i] = aids_[i]->on_footfall(f, samples, fused_before, variance_before, fused_.absolute); });
+    guarded(i, f.t, [&] {
+      outputs_[i] = aids_[i]->on_footfall(f, samples, fused_before, variance_before, fused_.absolute,
+                                          std::span<const AidReport>(reports_.data(), i));
+    });
 
   classify(f, samples, fused_before, variance_before);
 

@@ -7,9 +7,8 @@ namespace pdrnav {
 
 namespace {
 
-// The one request: a wire stride, int32 automatic, text current context, u32 report count,
-// then per report int32 active, text instance name, text type, pdrnav_heading_output. Reply:
-// pdrnav_context_proposal.
+// The one request: a wire stride, int32 automatic, text current context, the aid reports
+// (wire::append_aid_reports). Reply: pdrnav_context_proposal.
 constexpr std::uint32_t kClassify = 1;
 
 // The child side: the created classifier, and the request rebuilt as ABI structs.
@@ -20,30 +19,16 @@ class ClassifierInChild final : public IsolatedPluginProcess::HandlerFor<PluginC
     wire::Reader in(request);
     std::int32_t automatic = 0;
     const char* current = nullptr;
-    std::uint32_t n = 0;
-    // Every report takes at least this much of the request: a garbled count allocates nothing.
-    constexpr std::size_t kLeast = sizeof(std::int32_t) + 2 * (sizeof(std::uint32_t) + 1) + sizeof(pdrnav_heading_output);
-    if (type != kClassify || !stride_.read(in) || !in.read(automatic) || !(current = in.text()) || !in.read(n) ||
-        n > in.remaining() / kLeast)
+    if (type != kClassify || !stride_.read(in) || !in.read(automatic) || !(current = in.text()) ||
+        !wire::read_aid_reports(in, reports_) || !in.done())
       return false;
-    outputs_.resize(n);
-    reports_.resize(n);
-    for (std::uint32_t i = 0; i < n; ++i) {
-      std::int32_t active = 0;
-      const char* instance = nullptr;
-      const char* aid_type = nullptr;
-      if (!in.read(active) || !(instance = in.text()) || !(aid_type = in.text()) || !in.read(outputs_[i])) return false;
-      reports_[i] = abi_aid_report(active != 0, instance, aid_type, &outputs_[i]);
-    }
-    if (!in.done()) return false;
     wire::append(reply, plugin_->call_classify(stride_.footfall, stride_.view(),
-                                               abi_aid_reports(reports_, current, automatic != 0)));
+                                               abi_aid_reports(reports_.reports, current, automatic != 0)));
     return true;
   }
 
  private:
-  std::vector<pdrnav_heading_output> outputs_;
-  std::vector<pdrnav_aid_report> reports_;  // pointing into outputs_ and the request
+  AbiAidReports reports_;  // pointing into the request
 };
 
 }  // namespace
@@ -62,13 +47,7 @@ ContextProposal IsolatedContextClassifier::classify(const Footfall& footfall, st
       samples);
   wire::append(request_, std::int32_t{context.automatic ? 1 : 0});
   wire::append_text(request_, context.current);
-  wire::append(request_, static_cast<std::uint32_t>(reports.size()));
-  for (const AidReport& r : reports) {
-    wire::append(request_, std::int32_t{r.active ? 1 : 0});
-    wire::append_text(request_, *r.instance);
-    wire::append_text(request_, *r.type);
-    wire::append(request_, to_abi_output(*r.output));
-  }
+  wire::append_aid_reports(request_, reports);
   return exchange(kClassify, footfall_where(footfall.index, footfall.t), validate_context_proposal);
 }
 

@@ -11,7 +11,7 @@ namespace {
 enum : std::uint32_t {
   kSeed = 1,       // double heading, double variance
   kSetActive = 2,  // int32 active
-  kFootfall = 3,   // a wire stride; reply: pdrnav_heading_output
+  kFootfall = 3,   // a wire stride, the earlier aids' reports; reply: pdrnav_heading_output
 };
 
 // The child side: the created instance, serving the requests.
@@ -29,13 +29,16 @@ class AidInChild final : public IsolatedPluginProcess::HandlerFor<PluginHeadingA
       if (!in.read(a) || !in.done()) return false;
       plugin_->set_active(a != 0);
     } else if (type == kFootfall) {
-      if (!stride_.read(in) || !in.done()) return false;
-      wire::append(reply, plugin_->call_on_footfall(stride_.footfall, stride_.view()));
+      if (!stride_.read(in) || !wire::read_aid_reports(in, earlier_) || !in.done()) return false;
+      wire::append(reply, plugin_->call_on_footfall(stride_.footfall, stride_.view(), earlier_.reports));
     } else {
       return false;
     }
     return true;
   }
+
+ private:
+  AbiAidReports earlier_;  // pointing into the request
 };
 
 }  // namespace
@@ -62,11 +65,12 @@ void IsolatedHeadingAid::set_active(bool active) {
 
 HeadingOutput IsolatedHeadingAid::on_footfall(const Footfall& footfall, std::span<const NavigatedSample> samples,
                                               double fused_heading_rad, double fused_variance_rad2,
-                                              bool fused_absolute) {
+                                              bool fused_absolute, std::span<const AidReport> earlier) {
   if (process_.disabled()) return disabled<HeadingOutput>();
   ++footfalls_;
   last_index_ = footfall.index;
   start_request(to_abi_footfall(footfall, fused_heading_rad, fused_variance_rad2, fused_absolute), samples);
+  wire::append_aid_reports(request_, earlier);
   return exchange(kFootfall, footfall_where(footfall.index, footfall.t), validate_plugin_output);
 }
 

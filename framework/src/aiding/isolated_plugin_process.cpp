@@ -353,6 +353,33 @@ bool Stride::read(Reader& in) {
 
 pdrnav_samples Stride::view() const { return abi_samples_view(samples); }
 
+void append_aid_reports(std::vector<std::byte>& b, std::span<const AidReport> reports) {
+  append(b, static_cast<std::uint32_t>(reports.size()));
+  for (const AidReport& r : reports) {
+    append(b, std::int32_t{r.active ? 1 : 0});
+    append_text(b, *r.instance);
+    append_text(b, *r.type);
+    append(b, to_abi_output(*r.output));
+  }
+}
+
+bool read_aid_reports(Reader& in, AbiAidReports& out) {
+  std::uint32_t n = 0;
+  // Every report takes at least this much of the request.
+  constexpr std::size_t kLeast = sizeof(std::int32_t) + 2 * (sizeof(std::uint32_t) + 1) + sizeof(pdrnav_heading_output);
+  if (!in.read(n) || n > in.remaining() / kLeast) return false;
+  out.outputs.resize(n);
+  out.reports.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    std::int32_t active = 0;
+    const char* instance = nullptr;
+    const char* type = nullptr;
+    if (!in.read(active) || !(instance = in.text()) || !(type = in.text()) || !in.read(out.outputs[i])) return false;
+    out.reports[i] = abi_aid_report(active != 0, instance, type, &out.outputs[i]);
+  }
+  return true;
+}
+
 }  // namespace wire
 
 }  // namespace pdrnav

@@ -105,6 +105,15 @@ pdrnav_aid_reports abi_aid_reports(const std::vector<pdrnav_aid_report>& reports
   return all;
 }
 
+void AbiAidReports::assign(std::span<const AidReport> from) {
+  outputs.resize(from.size());
+  reports.resize(from.size());
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    outputs[i] = to_abi_output(*from[i].output);
+    reports[i] = abi_aid_report(from[i].active, from[i].instance->c_str(), from[i].type->c_str(), &outputs[i]);
+  }
+}
+
 pdrnav_heading_output to_abi_output(const HeadingOutput& h) {
   pdrnav_heading_output o{};
   o.struct_size = sizeof o;

@@ -36,14 +36,9 @@ ContextProposal PluginContextClassifier::classify(const Footfall& footfall, std:
   const pdrnav_footfall in =
       to_abi_footfall(footfall, context.fused_heading_rad, context.fused_variance_rad2, context.fused_absolute);
   to_abi_samples(samples, samples_);
-  outputs_.resize(reports.size());
-  reports_.resize(reports.size());
-  for (std::size_t i = 0; i < reports.size(); ++i) {
-    outputs_[i] = to_abi_output(*reports[i].output);
-    reports_[i] = abi_aid_report(reports[i].active, reports[i].instance->c_str(), reports[i].type->c_str(), &outputs_[i]);
-  }
-  const pdrnav_context_proposal out =
-      call_classify(in, abi_samples_view(samples_), abi_aid_reports(reports_, context.current.c_str(), context.automatic));
+  reports_.assign(reports);
+  const pdrnav_context_proposal out = call_classify(
+      in, abi_samples_view(samples_), abi_aid_reports(reports_.reports, context.current.c_str(), context.automatic));
   try {
     return validate_context_proposal(out, footfall_where(footfall.index, footfall.t));
   } catch (const PluginError& e) {

@@ -64,10 +64,11 @@ void PluginHeadingAid::set_active(bool active) {
 
 HeadingOutput PluginHeadingAid::on_footfall(const Footfall& footfall, std::span<const NavigatedSample> samples,
                                             double fused_heading_rad, double fused_variance_rad2,
-                                            bool fused_absolute) {
+                                            bool fused_absolute, std::span<const AidReport> earlier) {
   const pdrnav_footfall in = to_abi_footfall(footfall, fused_heading_rad, fused_variance_rad2, fused_absolute);
   to_abi_samples(samples, samples_);
-  const pdrnav_heading_output out = call_on_footfall(in, abi_samples_view(samples_));
+  earlier_.assign(earlier);
+  const pdrnav_heading_output out = call_on_footfall(in, abi_samples_view(samples_), earlier_.reports);
   try {
     return validate_plugin_output(out, footfall_where(footfall.index, footfall.t));
   } catch (const PluginError& e) {
@@ -75,14 +76,18 @@ HeadingOutput PluginHeadingAid::on_footfall(const Footfall& footfall, std::span<
   }
 }
 
-pdrnav_heading_output PluginHeadingAid::call_on_footfall(const pdrnav_footfall& in, const pdrnav_samples& samples) {
+pdrnav_heading_output PluginHeadingAid::call_on_footfall(const pdrnav_footfall& in, const pdrnav_samples& samples,
+                                                         std::span<const pdrnav_aid_report> earlier) {
   footfall_index_ = in.index;
   footfall_t_ = in.t;
   pdrnav_heading_output out{};
   out.struct_size = sizeof out;
   host_->set_data_time(in.t);
   host_->clear_last_error();
-  check_call(library_->descriptor().on_footfall(instance_, &in, &samples, &out), "on_footfall");
+  host_->set_earlier_reports(earlier);
+  const std::int32_t rc = library_->descriptor().on_footfall(instance_, &in, &samples, &out);
+  host_->set_earlier_reports({});
+  check_call(rc, "on_footfall");
   return out;
 }
 

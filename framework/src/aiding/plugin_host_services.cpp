@@ -30,6 +30,7 @@ PluginHostServices::PluginHostServices(std::string instance, std::optional<Confi
   table_.report_status = &status_cb;
   table_.site_field = &site_field_cb;
   table_.config_path = &path_cb;
+  table_.aid_output = &aid_output_cb;
 }
 
 void PluginHostServices::set_site_field(const geo::SiteField& f) {
@@ -168,15 +169,29 @@ void PluginHostServices::status_cb(void* ctx, std::uint32_t flags, const char* s
   }
 }
 
+namespace {
+// The plugin may know a shorter (older) struct: fill only what it declared, keep its size.
+template <class Struct>
+std::int32_t copy_declared(const Struct& from, Struct* out) {
+  const std::uint32_t size = out->struct_size;
+  std::memcpy(out, &from, std::min<std::size_t>(size, sizeof(Struct)));
+  out->struct_size = size;
+  return PDRNAV_CONFIG_FOUND;
+}
+}  // namespace
+
 std::int32_t PluginHostServices::site_field_cb(void* ctx, pdrnav_site_field* out) noexcept {
   const auto& s = self(ctx);
   if (!s.site_ || !out) return PDRNAV_CONFIG_ABSENT;
-  // The plugin may know a shorter (older) struct: fill only what it declared, keep its size.
-  const std::uint32_t size = out->struct_size;
-  const std::size_t n = std::min<std::size_t>(size, sizeof(pdrnav_site_field));
-  std::memcpy(out, &*s.site_, n);
-  out->struct_size = size;
-  return PDRNAV_CONFIG_FOUND;
+  return copy_declared(*s.site_, out);
+}
+
+std::int32_t PluginHostServices::aid_output_cb(void* ctx, const char* instance, pdrnav_heading_output* out) noexcept {
+  const auto& s = self(ctx);
+  if (!instance || !out) return PDRNAV_CONFIG_ABSENT;
+  for (const pdrnav_aid_report& r : s.earlier_)
+    if (r.instance_name && r.output && std::strcmp(r.instance_name, instance) == 0) return copy_declared(*r.output, out);
+  return PDRNAV_CONFIG_ABSENT;
 }
 
 }  // namespace pdrnav

@@ -21,15 +21,6 @@ struct ContextProposal {
   std::vector<std::pair<std::string, double>> values;
 };
 
-// What one heading aid said at this footfall (pointers into the fusion's state, valid for the
-// call).
-struct AidReport {
-  const std::string* instance = nullptr;
-  const std::string* type = nullptr;
-  bool active = false;
-  const HeadingOutput* output = nullptr;
-};
-
 // What the classifier is told besides the footfall, its samples and the aids' reports.
 struct ClassifierContext {
   std::string current;       // the host's context at this footfall

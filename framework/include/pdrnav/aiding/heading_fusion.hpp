@@ -64,6 +64,8 @@ class HeadingFusion {
 
  private:
   void activate_current(double fused_heading, double variance);
+  // reports_ over every aid's output slot, with the current context's active flags.
+  void point_reports();
   // Runs one call into aid i; a PluginError disables the aid instead of ending the run.
   template <class Call>
   void guarded(std::size_t i, double t, Call&& call);

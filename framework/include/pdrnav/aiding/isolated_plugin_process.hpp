@@ -170,6 +170,12 @@ class Reader {
   std::size_t at_ = 0;
 };
 
+// Aid reports: u32 count, then per report int32 active, text instance name, text type,
+// pdrnav_heading_output. Read back into `out`, pointing into it and the request's buffer;
+// false when malformed (a garbled count allocates nothing).
+void append_aid_reports(std::vector<std::byte>& b, std::span<const AidReport> reports);
+bool read_aid_reports(Reader& in, AbiAidReports& out);
+
 // A stride read back in the child (its buffers reused from one request to the next).
 struct Stride {
   pdrnav_footfall footfall{};

@@ -23,6 +23,12 @@ pdrnav_aid_report abi_aid_report(bool active, const char* instance_name, const c
                                  const pdrnav_heading_output* output);
 pdrnav_aid_reports abi_aid_reports(const std::vector<pdrnav_aid_report>& reports, const char* current_context,
                                    bool automatic);
+// AidReports as ABI structs, with the outputs they point to (reused from call to call).
+struct AbiAidReports {
+  std::vector<pdrnav_heading_output> outputs;
+  std::vector<pdrnav_aid_report> reports;  // pointing into outputs and the AidReports' strings
+  void assign(std::span<const AidReport> from);
+};
 // A heading aid's output as the host took it, back into the ABI struct (for a classifier's
 // pdrnav_aid_report): texts cut to the ABI's sizes, values beyond PDRNAV_MAX_VALUES dropped.
 pdrnav_heading_output to_abi_output(const HeadingOutput& output);

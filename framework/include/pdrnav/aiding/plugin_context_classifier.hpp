@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pdrnav/aiding/context_classifier.hpp"
+#include "pdrnav/aiding/plugin_abi_conversion.hpp"
 #include "pdrnav/aiding/plugin_host_services.hpp"
 #include "pdrnav/aiding/plugin_library.hpp"
 
@@ -41,8 +42,7 @@ class PluginContextClassifier final : public ContextClassifier {
   pdrnav_instance* instance_ = nullptr;
   // Reused between footfalls: no allocation per footfall once grown.
   std::vector<pdrnav_imu_sample> samples_;
-  std::vector<pdrnav_heading_output> outputs_;
-  std::vector<pdrnav_aid_report> reports_;
+  AbiAidReports reports_;  // reused: no allocation per footfall once grown
 };
 
 }  // namespace pdrnav

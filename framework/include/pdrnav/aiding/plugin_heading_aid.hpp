@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "pdrnav/aiding/heading_aid.hpp"
+#include "pdrnav/aiding/plugin_abi_conversion.hpp"
 #include "pdrnav/aiding/plugin_host_services.hpp"
 #include "pdrnav/aiding/plugin_library.hpp"
 
@@ -30,12 +31,16 @@ class PluginHeadingAid final : public HeadingAid {
   const std::string& type() const override { return library_->info().name; }
   void seed(double fused_heading_rad, double variance_rad2) override;
   void set_active(bool active) override;
+  using HeadingAid::on_footfall;  // the deprecated 0.7 overload stays visible
   // Absolute headings come back wrapped to [0, 2pi), corrections to (-pi, pi].
   HeadingOutput on_footfall(const Footfall& footfall, std::span<const NavigatedSample> samples,
-                            double fused_heading_rad, double fused_variance_rad2, bool fused_absolute) override;
+                            double fused_heading_rad, double fused_variance_rad2, bool fused_absolute,
+                            std::span<const AidReport> earlier) override;
   // The plugin's raw output, unvalidated (an isolated instance's child sends it to the parent,
-  // which validates it there). Throws PluginError when the call returns PDRNAV_ERROR.
-  pdrnav_heading_output call_on_footfall(const pdrnav_footfall& in, const pdrnav_samples& samples);
+  // which validates it there); `earlier` answers its aid_output calls. Throws PluginError when
+  // the call returns PDRNAV_ERROR.
+  pdrnav_heading_output call_on_footfall(const pdrnav_footfall& in, const pdrnav_samples& samples,
+                                         std::span<const pdrnav_aid_report> earlier);
 
   const PluginInfo& info() const { return library_->info(); }
   const std::shared_ptr<const PluginLibrary>& library() const { return library_; }
@@ -50,6 +55,7 @@ class PluginHeadingAid final : public HeadingAid {
   std::string name_;
   pdrnav_instance* instance_ = nullptr;
   std::vector<pdrnav_imu_sample> samples_;  // reused: no allocation per footfall once grown
+  AbiAidReports earlier_;
   std::uint64_t footfall_index_ = 0;
   double footfall_t_ = 0.0;
 };

@@ -10,6 +10,7 @@
 #include <deque>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "pdrnav/aiding/plugin_log_sink.hpp"
@@ -30,6 +31,9 @@ class PluginHostServices {
   const std::string& instance() const { return instance_; }
 
   void set_data_time(double t) { data_time_ = t; }
+  // What the instances before this one said at the current footfall, for the aid_output
+  // service (ABI 1.5); must stay valid until replaced (an empty span outside on_footfall).
+  void set_earlier_reports(std::span<const pdrnav_aid_report> reports) { earlier_ = reports; }
   // The site's reference field for the site_field service (ABI 1.1); set before create().
   void set_site_field(const geo::SiteField& field);
   // A walker's name: the path service gives "_file" parameters that walker's own file
@@ -66,6 +70,7 @@ class PluginHostServices {
   static void status_cb(void* ctx, std::uint32_t flags, const char* status) noexcept;
   static std::int32_t site_field_cb(void* ctx, pdrnav_site_field* out) noexcept;
   static std::int32_t path_cb(void* ctx, const char* key, const char** value) noexcept;
+  static std::int32_t aid_output_cb(void* ctx, const char* instance, pdrnav_heading_output* out) noexcept;
 
   std::string instance_;
   std::optional<ConfigNode> params_;
@@ -78,6 +83,7 @@ class PluginHostServices {
   std::string status_;
   std::uint32_t status_flags_ = 0;
   std::optional<pdrnav_site_field> site_;
+  std::span<const pdrnav_aid_report> earlier_;
   std::deque<std::string> texts_;  // config_text results: stable addresses until destruction
   std::string file_tag_;
 };

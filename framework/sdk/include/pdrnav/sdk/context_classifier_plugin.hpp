@@ -65,13 +65,7 @@ class AidReport {
   bool spoke() const { return r_.output->kind != PDRNAV_OUTPUT_NONE; }
   bool has_flag(std::uint32_t flag) const { return (r_.output->flags & flag) != 0; }
   // A named value of the output; nullopt when absent or NaN ("not available").
-  std::optional<double> value(std::string_view name) const {
-    const std::uint32_t n = r_.output->value_count < PDRNAV_MAX_VALUES ? r_.output->value_count : PDRNAV_MAX_VALUES;
-    for (std::uint32_t i = 0; i < n; ++i)
-      if (name == r_.output->values[i].name)
-        return std::isnan(r_.output->values[i].value) ? std::nullopt : std::optional<double>(r_.output->values[i].value);
-    return std::nullopt;
-  }
+  std::optional<double> value(std::string_view name) const { return named_value(*r_.output, name); }
 
  private:
   const pdrnav_aid_report& r_;

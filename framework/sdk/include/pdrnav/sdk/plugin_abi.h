@@ -1,4 +1,4 @@
-/* pdrnav plugin ABI, version 1.3: heading-aiding plugins and context classifiers. Pure C
+/* pdrnav plugin ABI, version 1.5: heading-aiding plugins and context classifiers. Pure C
  * (C99 and C++).
  *
  * A plugin is a shared library exporting exactly one symbol, pdrnav_plugin_entry(), which
@@ -37,7 +37,7 @@
 #include <stdint.h>
 
 #define PDRNAV_ABI_MAJOR 1
-#define PDRNAV_ABI_MINOR 4 /* 1.1: site_field and config_path services, pdrnav_footfall.fused_heading_absolute; 1.2: per-sample attitude and stance; 1.3: plugin kinds, context classifiers; 1.4: pdrnav_footfall.gyro_bias_covariance */
+#define PDRNAV_ABI_MINOR 5 /* 1.1: site_field and config_path services, pdrnav_footfall.fused_heading_absolute; 1.2: per-sample attitude and stance; 1.3: plugin kinds, context classifiers; 1.4: pdrnav_footfall.gyro_bias_covariance; 1.5: aid_output service */
 
 /* The one exported symbol. */
 #define PDRNAV_PLUGIN_ENTRY_NAME "pdrnav_plugin_entry"
@@ -109,6 +109,9 @@ typedef struct pdrnav_site_field {
   double field_enu_uT[3];    /* (east, north, up) */
 } pdrnav_site_field;
 
+/* Defined below (what an instance says at a footfall); named here for the aid_output service. */
+struct pdrnav_heading_output;
+
 /* Opaque plugin instance. */
 typedef struct pdrnav_instance pdrnav_instance;
 
@@ -148,6 +151,15 @@ typedef struct pdrnav_host_services {
    * file that holds it (so a deployment's files travel with its config). Results as
    * config_text. */
   int32_t (*config_path)(void* host_context, const char* key, const char** value);
+  /* --- ABI 1.5 --- */
+  /* What another heading-aid instance said at this footfall, for an aid that builds on its
+   * measurements (HDE's straight-path mode on the magnetometer's heading). The host calls
+   * the instances in the order of the deployment's aiding.instances, so only those listed
+   * before the caller have spoken: PDRNAV_CONFIG_FOUND and *out filled up to
+   * out->struct_size (set it first; it is kept), else PDRNAV_CONFIG_ABSENT (no such
+   * instance, listed after the caller, or called outside on_footfall). A disabled instance
+   * is found with kind none and its "disabled: why" status. */
+  int32_t (*aid_output)(void* host_context, const char* instance_name, struct pdrnav_heading_output* out);
 } pdrnav_host_services;
 
 /* Everything the PDR core knows at a footfall (pdrnav::Footfall) plus the host's fused

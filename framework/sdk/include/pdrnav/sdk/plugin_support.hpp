@@ -2,6 +2,7 @@
 // What every C++ plugin uses, whatever its kind (heading aid: heading_aid_plugin.hpp; context
 // classifier: context_classifier_plugin.hpp): the host services with C++ types, the footfall's
 // samples as a range, and the boundary helpers that keep exceptions on the plugin's side.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -9,6 +10,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -30,6 +32,14 @@ class ConfigProblem : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// A named value of an instance's output; nullopt when absent or NaN ("not available").
+inline std::optional<double> named_value(const pdrnav_heading_output& o, std::string_view name) {
+  const std::uint32_t n = o.value_count < PDRNAV_MAX_VALUES ? o.value_count : PDRNAV_MAX_VALUES;
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (name == o.values[i].name) return std::isnan(o.values[i].value) ? std::nullopt : std::optional(o.values[i].value);
+  return std::nullopt;
+}
 
 // The host services of one instance, with C++ types. Cheap to copy (one pointer).
 class Host {
@@ -86,6 +96,16 @@ class Host {
     f.struct_size = sizeof f;
     if (s_->site_field(s_->host_context, &f) != PDRNAV_CONFIG_FOUND) return std::nullopt;
     return f;
+  }
+  // What the heading-aid instance `instance` said at this footfall (ABI 1.5). Only instances
+  // configured before this one have spoken; call it from on_footfall. nullopt when it has not
+  // spoken, or the host is older than 1.5.
+  std::optional<pdrnav_heading_output> aid_output(const char* instance) const {
+    if (!pdrnav_has_field(s_, pdrnav_host_services, aid_output) || !s_->aid_output) return std::nullopt;
+    pdrnav_heading_output o{};
+    o.struct_size = sizeof o;
+    if (s_->aid_output(s_->host_context, instance, &o) != PDRNAV_CONFIG_FOUND) return std::nullopt;
+    return o;
   }
 
  private:
