@@ -31,6 +31,8 @@ aiding:
           max_radius_deviation_fraction: 0.15   # against IGRF's horizontal field
           turn_deg: 340               # net PDR turn that counts as a full circle (the gates check coverage)
           max_turn_duration_s: 120
+          straight_footfalls: 8       # this many footfalls in a row, each turning less than
+          straight_turn_deg: 5        # this: a straight, which ends the turn in progress
         disturbance:
           field_threshold_pct: 4      # |F - F_ref| / F_ref
           dip_threshold_deg: 2

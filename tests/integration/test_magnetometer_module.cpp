@@ -86,9 +86,10 @@ TEST_F(MagnetometerModule, TrailMeetsTheAccuracyTargetsOnSeveralSeeds) {
     EXPECT_LE(json_number(warm, "mean_pct"), 0.3) << seed;
     // A cold start walks its first 47 m on the conventional initial heading (20 deg off
     // here) before the circle calibrates: that offset stays, and whether the later heading
-    // errors add to it or take it back is chance. Target 0.7 %; seed 2 reaches 0.81 % (0.72
+    // errors add to it or take it back is chance. Target 0.7 %; seed 2 reaches 0.84 % (0.72
     // before the levelling offset, which made cold starts better on seeds 3-6 and 8 and
-    // worse on 1, 2 and 7: docs/accuracy.md).
+    // worse on 1, 2 and 7; 0.81 before stop 26, whose circle no longer takes in the approach
+    // straight's readings: docs/accuracy.md).
     EXPECT_LE(json_number(cold, "max_pct"), 0.85) << seed;
     EXPECT_LT(json_number(warm, "mean_pct") * 3.0, json_number(pdr, "mean_pct")) << seed;
     warm_sum += json_number(warm, "mean_pct");

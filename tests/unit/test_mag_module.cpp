@@ -115,6 +115,25 @@ TEST(MagTurnDetector, FindsTheLatestFullTurnAndRetriesHalfATurnLater) {
   for (int k = 0; k < 200; ++k) EXPECT_FALSE(slow.add(k, 1.8 * kDeg, {{Eigen::Vector3d(k, 0, 0), Tilt{}, Eigen::Vector3d::Zero()}}));
 }
 
+TEST(MagTurnDetector, AStraightEndsATurnInProgress) {
+  // 330 deg of circle, then a straight whose drift (0.5 deg a footfall) would make up the
+  // rest: a "turn" of the circle and 20 footfalls of other places. Without the straight's
+  // reset it counts once the drift brings it to 340 deg.
+  auto turn_with_straight = [](std::size_t straight_footfalls) {
+    TurnDetectorParams p;
+    p.straight_footfalls = straight_footfalls;
+    CalibrationTurnDetector det(p);
+    int k = 0;
+    for (; k < 16; ++k)
+      EXPECT_FALSE(det.add(k, (k ? 22.0 : 0.0) * kDeg, {{Eigen::Vector3d(k, 0, 0), Tilt{}, Eigen::Vector3d::Zero()}}));
+    for (; k < 60; ++k)
+      if (det.add(k, 0.5 * kDeg, {{Eigen::Vector3d(k, 0, 0), Tilt{}, Eigen::Vector3d::Zero()}})) return k;
+    return -1;
+  };
+  EXPECT_EQ(turn_with_straight(0), 35);  // switched off: 330 + 20 x 0.5 = 340 deg
+  EXPECT_EQ(turn_with_straight(8), -1);
+}
+
 TEST(MagModule, CalibratesAtTheCircleThenGivesTrueHeading) {
   std::vector<std::string> log;
   auto m = make({}, &log);
@@ -312,6 +331,8 @@ TEST(MagModule, OutdoorTrailConfigStatesTheDefaults) {
   EXPECT_DOUBLE_EQ(cal.number("max_radius_deviation_fraction", 0), d.gates.max_radius_deviation_fraction);
   EXPECT_DOUBLE_EQ(cal.number("max_turn_duration_s", 0), d.turn.max_duration_s);
   EXPECT_DOUBLE_EQ(cal.number("turn_deg", 0), d.turn.turn_deg);
+  EXPECT_EQ(static_cast<std::size_t>(cal.number("straight_footfalls", 0)), d.turn.straight_footfalls);
+  EXPECT_DOUBLE_EQ(cal.number("straight_turn_deg", 0), d.turn.straight_turn_deg);
   EXPECT_DOUBLE_EQ(dist.number("field_threshold_pct", 0) / 100.0, d.disturbance.field_strength_threshold_fraction);
   EXPECT_DOUBLE_EQ(dist.number("dip_threshold_deg", 0), d.disturbance.dip_threshold_deg);
   EXPECT_DOUBLE_EQ(dist.number("turn_rate_threshold_deg_s", 0), d.disturbance.turn_rate_threshold_deg_s);

@@ -10,6 +10,8 @@ CalibrationTurnDetector::CalibrationTurnDetector(const TurnDetectorParams& param
 bool CalibrationTurnDetector::add(double t, double increment, const std::vector<TurnReading>& readings) {
   turn_.clear();
   heading_rad_ += increment;
+  straight_in_row_ = std::abs(increment) < p_.straight_turn_deg * std::numbers::pi / 180.0 ? straight_in_row_ + 1 : 0;
+  if (p_.straight_footfalls > 0 && straight_in_row_ >= p_.straight_footfalls) points_.clear();
   if (readings.empty()) return false;
   ++footfalls_;
   for (const auto& r : readings) points_.push_back({t, r, heading_rad_, footfalls_});

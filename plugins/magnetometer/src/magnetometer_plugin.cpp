@@ -57,6 +57,8 @@ mag::ModuleParams read_params(const Host& h) {
   p.turn.turn_deg = bounded(h, "calibration.turn_deg", p.turn.turn_deg, 300.0, 1080.0);
   p.turn.max_duration_s = bounded(h, "calibration.max_turn_duration_s", p.turn.max_duration_s, 5.0, 3600.0);
   p.turn.min_points = g.min_points;
+  p.turn.straight_footfalls = count(h, "calibration.straight_footfalls", p.turn.straight_footfalls, 0, 100000);
+  p.turn.straight_turn_deg = bounded(h, "calibration.straight_turn_deg", p.turn.straight_turn_deg, 0.0, 90.0);
 
   auto& d = p.disturbance;
   d.field_strength_threshold_fraction =

@@ -22,6 +22,12 @@ struct TurnDetectorParams {
   double turn_deg = 340.0;
   double max_duration_s = 120.0;  // a slower turn mixes places and gathers gyro drift
   std::size_t min_points = 12;    // footfalls with a field reading (a 3.5-m circle gives ~16)
+  // A straight ends any turn in progress: this many footfalls in a row that each turn less
+  // than straight_turn_deg. A circle's 1.4-m strides turn 5 deg even at a 16-m radius, and a
+  // turn that a straight completes is no circle: the straight's readings are of other places
+  // (a tunnel's rails: a turn "completed" by 80 s of heading drift along the rails was fitted).
+  std::size_t straight_footfalls = 8;
+  double straight_turn_deg = 5.0;
 };
 
 // One reading of a footfall's stance (several per footfall when the host passes them), with
@@ -61,6 +67,7 @@ class CalibrationTurnDetector {
   std::deque<TurnPoint> points_;
   double heading_rad_ = 0.0;
   std::size_t footfalls_ = 0;
+  std::size_t straight_in_row_ = 0;
   std::size_t turn_start_ = 0;  // index in points_ of turn().front()
   std::vector<TurnPoint> turn_;
 };
