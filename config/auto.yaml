@@ -4,7 +4,9 @@
 #  - outdoor (the field's strength and dip match the site's IGRF-14 value): magnetometer;
 #  - indoor (the field disturbed, the path has corners): HDE on the building's grid;
 #  - tunnel (the field disturbed, one long straight path): HDE holding the walked direction of
-#    each straight stretch, leaving bends alone;
+#    each straight stretch, leaving bends alone, and measuring the magnetometer's heading, however
+#    disturbed, against the offset it learns at the portal (docs/hde.md): that carries the
+#    heading through the bends;
 #  - unknown (no magnetometer, no site, or not calibrated yet: nothing to tell from): the
 #    magnetometer if it has a heading, else HDE.
 # At every switch the incoming module is seeded with the fused heading: the track does not
@@ -36,6 +38,8 @@ aiding:
           max_radius_deviation_fraction: 0.15   # against IGRF's horizontal field
           turn_deg: 340               # net PDR turn that counts as a full circle (the gates check coverage)
           max_turn_duration_s: 120
+          straight_footfalls: 8       # this many footfalls in a row, each turning less than
+          straight_turn_deg: 5        # this: a straight, which ends the turn in progress
         disturbance:
           field_threshold_pct: 4      # |F - F_ref| / F_ref
           dip_threshold_deg: 2
@@ -56,6 +60,7 @@ aiding:
       type: hde
       params:
         mode: straight-path
+        magnetometer: mag             # its heading, disturbed, as a relative measure through bends
 contexts:
   initial: unknown
   active:

@@ -169,11 +169,13 @@ TEST_F(AutoDeployment, OpenHallCrossedDiagonally) {
 }
 
 // Tunnels with rails. Target: max <= 2 % of distance (the magnetometer alone: 4.8-17.6 %,
-// PDR-only up to 25-31 %). Met on tunnel-bend seeds 1 and 3 only: seed 2 reaches 2.19 %, the
-// older tunnel scenario (three bends, a stop, a faster straight) 2.1-2.6 % (docs/hde.md, "The
-// misses"). The bounds are what the deployment does, so it cannot get worse unnoticed.
+// PDR-only up to 25-31 %). Met on tunnel-bend (0.49-1.09 % on these seeds since straight-path
+// mode measures the disturbed magnetometer relative to its offset: 0.57-2.13 % before); the
+// older tunnel scenario (three bends, a stop, a faster straight) reaches 2.08-2.17 %
+// (docs/hde.md, "The misses"). The tunnel's bound is what the deployment does, so it cannot
+// get worse unnoticed.
 TEST_F(AutoDeployment, TunnelsWithBends) {
-  const std::map<std::string, double> bound = {{"tunnel-bend", 2.25}, {"tunnel", 2.8}};
+  const std::map<std::string, double> bound = {{"tunnel-bend", 2.0}, {"tunnel", 2.3}};
   for (const char* scenario : {"tunnel", "tunnel-bend"}) {
     calibrate_on_a_previous_walk(scenario);
     for (int seed : {1, 2, 3}) {

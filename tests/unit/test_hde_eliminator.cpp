@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <random>
 #include <vector>
 
 #include "hde_test_walk.hpp"
@@ -15,6 +16,7 @@
 
 using namespace pdrnav::hde;
 using namespace hde_test;
+
 
 namespace {
 
@@ -57,6 +59,22 @@ WalkErrors drifting(double drift_deg_h, unsigned seed) {
   e.drift_deg_h = drift_deg_h;
   e.seed = seed;
   return e;
+}
+
+// A tunnel: a straight at 80 deg, a bend of 300 m radius through 40 deg (209 m, 0.19 deg per
+// metre), a straight at 120 deg; where the bend and the second straight begin.
+struct BendTunnel {
+  Path path;
+  std::size_t bend = 0, after = 0;
+};
+BendTunnel bend_tunnel(double before_m, double after_m) {
+  BendTunnel t;
+  t.path.straight(80, before_m);
+  t.bend = t.path.dirs.size();
+  t.path.arc(80, 300, 40);
+  t.after = t.path.dirs.size();
+  t.path.straight(120, after_m);
+  return t;
 }
 }  // namespace
 
@@ -362,13 +380,9 @@ TEST(HdeEliminator, TunnelBendOf300MetresRadiusIsNotFlattened) {
   WalkErrors e;
   e.drift_deg_h = 30.0;
   Pdr pdr(e);
-  Path p;
-  p.straight(80, 300);
-  const std::size_t bend = p.dirs.size();
-  p.arc(80, 300, 40);
-  const std::size_t after = p.dirs.size();
-  p.straight(120, 400);
-  const auto r = walk(p, pdr, host);
+  const BendTunnel t = bend_tunnel(300, 400);
+  const std::size_t bend = t.bend;
+  const auto r = walk(t.path, pdr, host);
   EXPECT_GE(aid.statistics().legs_snapped, 2u);  // a stretch before the bend, one after
   // Through the bend and after it, the walked direction follows the true one: a flattened
   // bend would leave up to 40 deg here.
@@ -378,7 +392,57 @@ TEST(HdeEliminator, TunnelBendOf300MetresRadiusIsNotFlattened) {
   EXPECT_LT(std::abs(leg_error(r, r.size() - 40, r.size())) / kDeg, 1.0);
   // The final heading against the true curve: the drift rate carried the heading through.
   EXPECT_NEAR(wrap_pi(r.back().fused_walk_dir - 120.0 * kDeg) / kDeg, 0.0, 1.5);
-  (void)after;
+}
+
+namespace {
+// A rail tunnel: 400 m straight, a 300-m radius bend through 40 deg, 400 m straight, with a
+// drift that grows from 30 to 120 deg/h as the bend begins (the walker's pace changes), which
+// the stretch before it cannot foresee. A magnetometer, when given, reads the true heading of
+// body x with a 5-deg offset, the rails' +-8 deg pattern of 35 m, and 1 deg of noise. The
+// walked direction's error (deg) over the last stretch's strides.
+double tunnel_after_bend_error_deg(bool magnetometer, unsigned seed) {
+  auto params = default_params(Mode::straight_path);
+  params.use_magnetometer = magnetometer;
+  params.mag_stride_sigma_rad = 40.0 * kDeg;  // the plugin's defaults
+  params.mag_offset_walk_rad_sqrt_m = 0.05 * kDeg;
+  HeadingDriftEliminator aid(params);
+  Host host(aid);
+  Pdr pdr(drifting(30.0, seed));
+  const BendTunnel t = bend_tunnel(400, 400);
+  const Path& p = t.path;
+  std::mt19937 rng(seed + 100);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<FootfallRecord> r;
+  for (std::size_t i = 0; i < p.dirs.size(); ++i) {
+    if (i == t.bend) pdr.wander(120.0);
+    FootfallInput in = pdr.footfall(p.dirs[i]);
+    const double s = Path::kStride * static_cast<double>(i);
+    if (magnetometer)
+      in.mag_heading_rad = wrap_two_pi(p.dirs[i] + (7.0 + 5.0 + 8.0 * std::sin(2.0 * std::numbers::pi * s / 35.0) +
+                                                    noise(rng)) * kDeg);  // mount yaw 7 deg, as the PDR's
+    r.push_back(host.step(in, p.dirs[i]));
+  }
+  return leg_error(r, t.after + 40, r.size()) / kDeg;
+}
+}  // namespace
+
+TEST(HdeEliminator, AMagneticHeadingCarriesTheHeadingThroughABend) {
+  // Straight-path mode alone carries the drift of the stretch before the bend through it, and
+  // the stretch after starts from what that gathered (90 deg/h over the bend's 230 s, partly
+  // learnt back: 0.9-2.1 deg left here). The disturbed magnetometer's offset, learnt on the
+  // first stretch, tells how far the heading turned in the bend: 0.5-1.3 deg left, at the
+  // default weight (40 deg a footfall: it trusts the rails' pattern to average out only over
+  // hundreds of strides).
+  double sum_alone = 0.0, sum_with = 0.0;
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const double alone = tunnel_after_bend_error_deg(false, seed);
+    const double with = tunnel_after_bend_error_deg(true, seed);
+    EXPECT_GT(std::abs(alone), 0.8) << "seed " << seed;
+    EXPECT_LT(std::abs(with), 0.7 * std::abs(alone)) << "seed " << seed << ": " << with << " against " << alone;
+    sum_alone += std::abs(alone);
+    sum_with += std::abs(with);
+  }
+  EXPECT_LT(sum_with, 0.6 * sum_alone);
 }
 
 TEST(HdeEliminator, ShadowFollowsTheHostAndActivationDoesNotJump) {

@@ -6,6 +6,7 @@
 
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -29,13 +30,26 @@ struct FakeHost {
   std::set<std::string> asked;
   std::vector<std::string> errors;
   std::string status;
+  std::vector<std::string> warnings;
   double t = std::nan("");
+  // What aid_output answers (ABI 1.5): instance name -> its output at this footfall.
+  std::map<std::string, pdrnav_heading_output> spoken;
 };
 
 FakeHost& host_of(void* ctx) { return *static_cast<FakeHost*>(ctx); }
 
 void log_fn(void* ctx, int32_t level, const char* m) {
   if (level == PDRNAV_LOG_ERROR) host_of(ctx).errors.emplace_back(m);
+  if (level == PDRNAV_LOG_WARNING) host_of(ctx).warnings.emplace_back(m);
+}
+int32_t aid_output_fn(void* ctx, const char* instance, pdrnav_heading_output* out) {
+  FakeHost& h = host_of(ctx);
+  auto it = h.spoken.find(instance);
+  if (it == h.spoken.end()) return PDRNAV_CONFIG_ABSENT;
+  const uint32_t size = out->struct_size;
+  std::memcpy(out, &it->second, std::min<std::size_t>(size, sizeof *out));
+  out->struct_size = size;
+  return PDRNAV_CONFIG_FOUND;
 }
 int32_t number_fn(void* ctx, const char* key, double* v) {
   FakeHost& h = host_of(ctx);
@@ -95,6 +109,7 @@ class HdePluginTest : public ::testing::Test {
     s_.report_status = status_fn;
     s_.site_field = site_fn;
     s_.config_path = path_fn;
+    s_.aid_output = aid_output_fn;
     return d_->create(&s_);
   }
   std::string create_error() {
@@ -142,6 +157,13 @@ TEST_F(HdePluginTest, BadParamsAreRefusedNamingTheKey) {
   host_.texts = {{"stride_sigma_deg", "two"}};
   EXPECT_HAS(create_error(), "params.stride_sigma_deg: expected a number");
   host_ = FakeHost{};
+  host_.texts = {{"magnetometer", "mag"}};  // grid mode
+  EXPECT_HAS(create_error(), "params.magnetometer: only in mode straight-path");
+  host_ = FakeHost{};
+  host_.texts = {{"mode", "straight-path"}, {"magnetometer", "mag"}};
+  host_.numbers = {{"mag_sigma_deg", 0.1}};
+  EXPECT_HAS(create_error(), "params.mag_sigma_deg: ");
+  host_ = FakeHost{};
   host_.numbers = {{"grid_deg", 45}, {"max_leg_error_deg", 11}};
   EXPECT_EQ(create_error(), "");
 }
@@ -152,7 +174,8 @@ TEST_F(HdePluginTest, EveryParamIsReadInCreate) {
                           "spread_deg", "min_stride_m", "max_stride_interval_s", "stride_sigma_deg", "path_sigma_deg",
                           "gate_sigmas", "max_refusals", "resume_legs", "learn_legs", "first_leg_m", "learn_in_shadow",
                           "curvature_window_m", "curvature_sigmas", "drift_prior_deg_h", "drift_walk_deg_h_sqrt_s",
-                          "turn_noise_pct", "follow_pdr_bias", "rest_drift_update"})
+                          "turn_noise_pct", "follow_pdr_bias", "rest_drift_update", "magnetometer", "mag_sigma_deg",
+                          "mag_offset_walk_deg_sqrt_m"})
     EXPECT_TRUE(host_.asked.count(key)) << key;
 }
 
@@ -243,4 +266,55 @@ TEST_F(HdePluginTest, ARestTakesThePdrsBiasVarianceFromAnAbi14Footfall) {
   const double v13 = drift_sigma_after_rest(static_cast<std::uint32_t>(offsetof(pdrnav_footfall, gyro_bias_covariance)));
   EXPECT_NEAR(v14, 5.0, 0.1);
   EXPECT_GT(v13, 50.0);  // the prior (drift_prior_deg_h), grown a little
+}
+
+// ABI 1.5: straight-path mode with params.magnetometer reads that instance's heading through
+// aid_output: a calibrated one starts the offset (mag_heading_deg - the PDR heading), an
+// uncalibrated one (CALIBRATING) is not used, and an instance that never speaks is warned
+// about once.
+TEST_F(HdePluginTest, StraightPathHearsTheNamedMagnetometer) {
+  auto offset_after = [&](bool speaks, uint32_t flags) {
+    host_ = FakeHost{};
+    host_.texts = {{"mode", "straight-path"}, {"magnetometer", "mag"}};
+    pdrnav_instance* inst = create();
+    EXPECT_NE(inst, nullptr);
+    if (!inst) return std::nan("");
+    EXPECT_EQ(d_->set_active(inst, 1), PDRNAV_OK);
+    pdrnav_heading_output mag{};
+    mag.struct_size = sizeof mag;
+    mag.flags = flags;
+    mag.value_count = 2;
+    std::strcpy(mag.values[0].name, "mag_heading_deg");
+    mag.values[0].value = 37.0;
+    std::strcpy(mag.values[1].name, "calibrations");
+    mag.values[1].value = 1.0;
+    if (speaks) host_.spoken["mag"] = mag;
+    pdrnav_footfall f{};
+    f.struct_size = sizeof f;
+    f.attitude_wxyz[0] = 1.0;
+    f.heading_rad = 30.0 * kDeg;
+    f.heading_variance = f.fused_heading_variance_rad2 = 1e-4;
+    f.fused_heading_rad = 30.0 * kDeg;
+    pdrnav_heading_output out{};
+    for (int i = 0; i < 3; ++i) {
+      f.index = static_cast<std::uint64_t>(i);
+      f.t = 1.1 * (i + 1);
+      f.dt_since_last = 1.1;
+      f.step[1] = 1.3;
+      out = pdrnav_heading_output{};
+      out.struct_size = sizeof out;
+      EXPECT_EQ(d_->on_footfall(inst, &f, nullptr, &out), PDRNAV_OK);
+    }
+    double value = -999.0;
+    for (uint32_t i = 0; i < out.value_count; ++i)
+      if (std::string(out.values[i].name) == "mag_offset_deg") value = out.values[i].value;
+    d_->destroy(inst);
+    return value;
+  };
+  EXPECT_NEAR(offset_after(true, PDRNAV_FLAG_DISTURBED), 7.0, 1e-6);  // disturbed is the point
+  EXPECT_TRUE(host_.warnings.empty());
+  EXPECT_TRUE(std::isnan(offset_after(true, PDRNAV_FLAG_CALIBRATING)));
+  EXPECT_TRUE(std::isnan(offset_after(false, 0)));
+  ASSERT_EQ(host_.warnings.size(), 1u);
+  EXPECT_HAS(host_.warnings[0], "params.magnetometer: instance 'mag' has not spoken before this one");
 }

@@ -35,6 +35,9 @@ std::size_t count(const Host& h, const char* key, std::size_t def, double lo, do
   return static_cast<std::size_t>(v);
 }
 
+// params.magnetometer: the instance whose heading straight-path mode measures ("": none).
+std::string magnetometer_instance(const Host& h) { return h.text("magnetometer", ""); }
+
 hde::HdeParams read_params(const Host& h) {
   hde::HdeParams p;
   const std::string mode = h.text("mode", "grid");
@@ -113,6 +116,19 @@ hde::HdeParams read_params(const Host& h) {
   p.follow_pdr_bias = h.boolean("follow_pdr_bias", true);
   // A rest tells the PDR its bias: what drift is left is what the PDR still does not know.
   p.rest_drift_update = h.boolean("rest_drift_update", true);
+  // Straight-path mode's relative magnetic measurement (docs/hde.md): the instance named here
+  // (configured before this one) gives its heading at every footfall.
+  p.use_magnetometer = !magnetometer_instance(h).empty();
+  if (p.use_magnetometer && p.mode != hde::Mode::straight_path)
+    throw ConfigProblem("params.magnetometer: only in mode straight-path");
+  // Rails or rebar 1-2 m away scatter the heading by 6-9 deg from stride to stride, in a
+  // pattern tens of metres (20-30 strides) long; as white noise that is worth
+  // 8 deg * sqrt(2 * 12 strides) = 40 deg per footfall: 200 footfalls pin the offset to 3 deg.
+  p.mag_stride_sigma_rad = bounded(h, "mag_sigma_deg", 40.0, 1.0, 180.0) * kDeg;
+  // The disturbance's mean changes as the structure does: a field fixed to the tunnel turns
+  // against the Earth's in a bend (a 2-uT field against a 15-uT horizontal one: up to 0.13 rad
+  // of offset per radian turned). 0.05 deg/sqrt(m): 1.2 deg over a 600-m stretch.
+  p.mag_offset_walk_rad_sqrt_m = bounded(h, "mag_offset_walk_deg_sqrt_m", 0.05, 0.0, 100.0) * kDeg;
   return p;
 }
 
@@ -140,7 +156,8 @@ double vertical_bias_variance(const pdrnav_footfall& f) {
 
 class HdePlugin final : public pdrnav::sdk::HeadingAidPlugin {
  public:
-  explicit HdePlugin(const Host& host) : HeadingAidPlugin(host), hde_(read_params(host)) {}
+  explicit HdePlugin(const Host& host)
+      : HeadingAidPlugin(host), hde_(read_params(host)), magnetometer_(magnetometer_instance(host)) {}
 
   ~HdePlugin() override {
     try {
@@ -173,6 +190,7 @@ class HdePlugin final : public pdrnav::sdk::HeadingAidPlugin {
     in.fused_heading_rad = f.fused_heading_rad;
     in.fused_heading_variance_rad2 = f.fused_heading_variance_rad2;
     in.fused_absolute = pdrnav::sdk::fused_heading_absolute(f);
+    if (!magnetometer_.empty()) hear_magnetometer(in);
 
     const hde::HdeOutput o = hde_.on_footfall(in);
     pdrnav::sdk::HeadingOutput out = o.has_correction
@@ -191,7 +209,28 @@ class HdePlugin final : public pdrnav::sdk::HeadingAidPlugin {
   static constexpr std::uint32_t kFlagMeasured = PDRNAV_FLAG_PLUGIN_FIRST;
 
  private:
+  // The magnetometer instance's heading at this footfall, once it is calibrated (an
+  // uncalibrated boot's hard iron turns with the foot: no relative measure either).
+  void hear_magnetometer(hde::FootfallInput& in) {
+    const auto o = host().aid_output(magnetometer_.c_str());
+    if (!o) {
+      if (!warned_)
+        host().warn("params.magnetometer: instance '" + magnetometer_ +
+                    "' has not spoken before this one (configure it earlier in aiding.instances); "
+                    "straight-path mode runs without it");
+      warned_ = true;
+      return;
+    }
+    if (o->flags & PDRNAV_FLAG_CALIBRATING) return;
+    const auto heading = pdrnav::sdk::named_value(*o, "mag_heading_deg");
+    if (!heading) return;
+    in.mag_heading_rad = *heading * kDeg;
+    in.mag_calibration = pdrnav::sdk::named_value(*o, "calibrations").value_or(0.0);
+  }
+
   hde::HeadingDriftEliminator hde_;
+  std::string magnetometer_;
+  bool warned_ = false;
 };
 
 }  // namespace

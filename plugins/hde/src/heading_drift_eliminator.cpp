@@ -44,6 +44,9 @@ void HeadingDriftEliminator::seed(double fused_heading_rad, double variance_rad2
 
 void HeadingDriftEliminator::set_active(bool active) {
   active_ = active;
+  // The magnetometer's offset belongs to the disturbance where this activation began.
+  filter_.forget_offset();
+  confirmed_.forget_offset();
   reset_leg();
   detector_.reset();
   leg_fit_id_.reset();  // its leg went with the detector's run
@@ -137,18 +140,19 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
   const bool rest_measures = p_.rest_drift_update && active_ && in.rest && std::isfinite(bias_var) &&
                              bias_var > 0.0 && stats_.strides_used == strides_at_rest_;
   if (in.rest) strides_at_rest_ = stats_.strides_used;
+  const double direction = std::atan2(in.step_east_m, in.step_north_m);
+  const double length = std::hypot(in.step_east_m, in.step_north_m);
+  const double q_offset = sq(p_.mag_offset_walk_rad_sqrt_m) * length;
   for (DriftFilter* f : {&filter_, &confirmed_, &leg_fit_}) {
     if (f == &confirmed_ && !filter_.has_leg()) continue;
     if (f == &leg_fit_ && !leg_fit_id_) continue;
-    f->predict(in.dt_s, q);
+    f->predict(in.dt_s, q, q_offset);
     f->shift_drift(dd);
     // The PDR corrected its own past while the walker stood: the fused heading must not jump.
     f->shift_correction(-in.rest_heading_correction_rad);
     if (rest_measures) f->observe_drift(0.0, bias_var);
   }
 
-  const double direction = std::atan2(in.step_east_m, in.step_north_m);
-  const double length = std::hypot(in.step_east_m, in.step_north_m);
   const LegBreak brk =
       detector_.add(in.t_s, direction, length, in.dt_s, in.rest, filter_.drift_rad_s(), filter_.drift_variance());
 
@@ -179,10 +183,12 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
     last_event_ = "another aid steered: following it";
   }
 
-  if (p_.mode == Mode::grid)
+  if (p_.mode == Mode::grid) {
     grid_step(in, out, brk);
-  else
+  } else {
     straight_path_step(in, out, brk);
+    observe_magnetometer(in);
+  }
 
   if (out.has_correction) {
     out.correction_rad = filter_.correction_rad();
@@ -496,6 +502,35 @@ bool HeadingDriftEliminator::measure(DriftFilter& f, const LegStride& s, double 
   return true;
 }
 
+// The magnetic heading relative to the PDR's, z = m - psi = c + b, into both filters (the
+// confirmed one while it exists, so that a stretch taken back keeps them). The offset b is the
+// local disturbance's mean: learnt from the first headings after activation, when c is the
+// handed-over heading (an absolute one at a tunnel portal), then held by the stretches, so that
+// through a bend, where no stretch says anything, z tells how the heading turned. The rails'
+// pattern (several degrees, tens of metres long) averages out over the strides; a gross reading
+// (a passing train, a steel door) is refused by the gate.
+void HeadingDriftEliminator::observe_magnetometer(const FootfallInput& in) {
+  if (!p_.use_magnetometer || !std::isfinite(in.mag_heading_rad)) return;
+  if (in.mag_calibration != mag_calibration_) {
+    filter_.forget_offset();
+    confirmed_.forget_offset();
+    mag_calibration_ = in.mag_calibration;
+  }
+  const double z = wrap_pi(in.mag_heading_rad - in.pdr_heading_rad);
+  const double r = sq(p_.mag_stride_sigma_rad);
+  for (DriftFilter* f : {&filter_, &confirmed_}) {
+    if (f == &confirmed_ && !filter_.has_leg()) continue;
+    if (!f->has_offset()) {
+      f->start_offset(z, r);
+      continue;
+    }
+    const double nu = f->offset_innovation(z);
+    const bool refused = nu * nu > sq(p_.gate_sigmas) * f->offset_innovation_variance(r);
+    if (!refused) f->observe_offset(z, r);
+    if (f == &filter_) ++(refused ? stats_.mag_refused : stats_.mag_used);
+  }
+}
+
 void HeadingDriftEliminator::fill_values(const FootfallInput& in, HdeOutput& out) const {
   const bool leg = p_.mode == Mode::grid && detector_.straight() && leg_state_ != LegState::none;
   auto v = [&](const char* name, double value) { out.values.emplace_back(name, value); };
@@ -510,6 +545,10 @@ void HeadingDriftEliminator::fill_values(const FootfallInput& in, HdeOutput& out
     v("leg_error_deg", leg ? leg_offset_rad_ / kDeg : kNaN);
   } else {
     v("stretch_deg", filter_.has_leg() ? wrap_two_pi(filter_.theta_rad()) / kDeg : kNaN);
+    if (p_.use_magnetometer) {
+      v("mag_offset_deg", filter_.has_offset() ? filter_.offset_rad() / kDeg : kNaN);
+      v("mag_offset_sigma_deg", filter_.has_offset() ? std::sqrt(std::max(0.0, filter_.offset_variance())) / kDeg : kNaN);
+    }
   }
   v("leg_strides", static_cast<double>(detector_.run().size()));
   v("curvature_deg_m", detector_.curvature_rad_m() / kDeg);
@@ -529,7 +568,13 @@ std::string HeadingDriftEliminator::summary() const {
                 static_cast<unsigned long long>(stats_.legs_off_grid), static_cast<unsigned long long>(stats_.refusals),
                 static_cast<unsigned long long>(stats_.suspensions),
                 static_cast<unsigned long long>(stats_.legs_taken_back), filter_.drift_rad_s() / kDeg * 3600.0);
-  return buf;
+  std::string s = buf;
+  if (p_.use_magnetometer) {
+    std::snprintf(buf, sizeof buf, "; magnetic headings %llu measured, %llu refused",
+                  static_cast<unsigned long long>(stats_.mag_used), static_cast<unsigned long long>(stats_.mag_refused));
+    s += buf;
+  }
+  return s;
 }
 
 }  // namespace pdrnav::hde

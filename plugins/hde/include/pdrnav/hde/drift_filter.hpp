@@ -7,9 +7,14 @@
 //   d      the residual virtual z-gyro drift it compensates: dc/dt, rad/s;
 //   theta  the direction of the current straight leg in the corrected frame, rad; a
 //          per-leg nuisance state (a dominant direction with the walker's path scatter, or the
-//          unknown direction of a tunnel stretch), reset at every leg.
+//          unknown direction of a tunnel stretch), reset at every leg;
+//   b      the offset of a disturbed magnetometer's heading from the true one, rad: a
+//          nuisance state for a relative magnetic measurement (straight-path mode), unused
+//          (zero, with zero variance) until start_offset.
 // A stride walked at PDR-frame direction psi, age seconds ago, measures
-//   psi = theta - c(t_now - age) = theta - c + d * age,   H = [-1, age, 1].
+//   psi = theta - c(t_now - age) = theta - c + d * age,   H = [-1, age, 1, 0];
+// a magnetic heading m at a footfall of PDR heading psi_now measures
+//   m - psi_now = c + b,                                  H = [1, 0, 0, 1].
 #include <Eigen/Core>
 
 namespace pdrnav::hde {
@@ -24,13 +29,15 @@ class DriftFilter {
   explicit DriftFilter(const DriftFilterParams& p = {});
 
   // The host's correction and its variance (shadow mode, seed): c and P_cc are replaced, d
-  // and its variance kept (it is the PDR's residual drift, whoever steers), correlations
-  // dropped. theta is invalidated.
+  // and b and their variances kept (the PDR's residual drift, whoever steers; the local
+  // disturbance), correlations dropped. theta is invalidated.
   void follow(double correction_rad, double variance_rad2);
 
   // Over dt: c += d dt; heading_noise_rad2 is the white heading noise gained in dt (the PDR's
   // variance growth and the turn term), the drift random walk integrates into c.
-  void predict(double dt_s, double heading_noise_rad2);
+  // offset_noise_rad2 is the random walk of b over the step (the disturbance changes along
+  // the path).
+  void predict(double dt_s, double heading_noise_rad2, double offset_noise_rad2 = 0.0);
   // The PDR moved its own heading by -dc (a rest correction): keep the fused heading.
   void shift_correction(double dc_rad);
   // The PDR changed its own drift (its gyro bias estimate): the residual changes with it.
@@ -50,6 +57,17 @@ class DriftFilter {
   double innovation_variance(double r_rad2, double age_s) const;
   void update(double psi_rad, double r_rad2, double age_s);
 
+  // The magnetometer offset: started by a first magnetic heading m - psi_now = z (noise
+  // variance r): b = z - c, correlated with c accordingly; then measured with every one.
+  void start_offset(double z_rad, double r_rad2);
+  void forget_offset();
+  bool has_offset() const { return offset_started_; }
+  double offset_innovation(double z_rad) const;
+  double offset_innovation_variance(double r_rad2) const;
+  void observe_offset(double z_rad, double r_rad2);
+  double offset_rad() const { return x_(3); }
+  double offset_variance() const { return P_(3, 3); }
+
   // The correction as it was age seconds ago, and its variance (for leg means).
   double correction_at(double age_s) const { return x_(0) - x_(1) * age_s; }
   double correction_variance_at(double age_s) const {
@@ -65,16 +83,17 @@ class DriftFilter {
   double drift_rad_s() const { return x_(1); }
   double drift_variance() const { return P_(1, 1); }
   double theta_rad() const { return x_(2); }
-  const Eigen::Matrix3d& covariance() const { return P_; }
+  const Eigen::Matrix4d& covariance() const { return P_; }
 
  private:
   // One scalar measurement: row H, innovation nu, noise variance r.
-  void apply(const Eigen::RowVector3d& H, double nu, double r);
+  void apply(const Eigen::RowVector4d& H, double nu, double r);
   void wrap_angles();
   DriftFilterParams p_;
-  Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d P_ = Eigen::Matrix3d::Zero();
+  Eigen::Vector4d x_ = Eigen::Vector4d::Zero();
+  Eigen::Matrix4d P_ = Eigen::Matrix4d::Zero();
   bool has_leg_ = false;
+  bool offset_started_ = false;
 };
 
 }  // namespace pdrnav::hde

@@ -29,6 +29,12 @@ struct FootfallInput {
   double fused_heading_rad = 0.0;
   double fused_heading_variance_rad2 = 0.0;
   bool fused_absolute = false;
+  // A calibrated magnetometer's heading at this footfall (compass, of body x like
+  // pdr_heading_rad), disturbed or not; NaN when there is none (straight-path mode's relative
+  // magnetic measurement, params.magnetometer). Its calibration's number: a new calibration
+  // moves every later heading, so the offset is learnt again.
+  double mag_heading_rad = std::numeric_limits<double>::quiet_NaN();
+  double mag_calibration = 0.0;
 };
 
 }  // namespace pdrnav::hde

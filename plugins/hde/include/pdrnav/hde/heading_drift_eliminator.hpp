@@ -50,6 +50,13 @@ struct HdeParams {
   // since the last one, measure the residual drift as 0 with the PDR's own vertical-bias
   // variance (ABI 1.4; skipped without it).
   bool rest_drift_update = true;
+  // Straight-path mode: a magnetometer's heading, however disturbed, as a relative measurement
+  // (FootfallInput::mag_heading_rad = true heading + an offset b that the filter learns where
+  // the stretch-holding begins and lets wander along the path): it carries the heading through
+  // bends that the stretches cannot see. Off when use_magnetometer is false.
+  bool use_magnetometer = false;
+  double mag_stride_sigma_rad = 0.0;        // one footfall's heading, as white noise
+  double mag_offset_walk_rad_sqrt_m = 0.0;  // random walk of b per sqrt(metre walked)
   StraightLegParams leg;
   DriftFilterParams filter;
 };
@@ -89,6 +96,8 @@ struct HdeStatistics {
   std::uint64_t suspensions = 0;
   std::uint64_t legs_taken_back = 0;  // curves found after their snap
   std::uint64_t overridden = 0;       // another aid steered the host: re-synchronised
+  std::uint64_t mag_used = 0;         // magnetic headings measured (straight-path)
+  std::uint64_t mag_refused = 0;      // and refused by the gate
 };
 
 class HeadingDriftEliminator {
@@ -121,6 +130,7 @@ class HeadingDriftEliminator {
   bool measure(DriftFilter& f, const LegStride& s, double t, HdeOutput* out);
   void update_grid_reference(const FootfallInput& in);
   void offer_for_learning(const FootfallInput& in);
+  void observe_magnetometer(const FootfallInput& in);
   void fill_values(const FootfallInput& in, HdeOutput& out) const;
 
   HdeParams p_;
@@ -148,6 +158,7 @@ class HeadingDriftEliminator {
   std::uint64_t strides_at_rest_ = 0;  // stats_.strides_used at the last rest
   bool have_bias_ = false;
   std::optional<double> last_output_;  // the correction we gave at the previous footfall
+  double mag_calibration_ = 0.0;       // FootfallInput::mag_calibration the offset belongs to
 
   LegState leg_state_ = LegState::none;
   std::uint64_t leg_id_ = 0;  // id of the current leg's first stride
