@@ -169,13 +169,12 @@ TEST_F(AutoDeployment, OpenHallCrossedDiagonally) {
 }
 
 // Tunnels with rails. Target: max <= 2 % of distance (the magnetometer alone: 4.8-17.6 %,
-// PDR-only up to 25-31 %). Met on tunnel-bend (0.49-1.09 % on these seeds since straight-path
-// mode measures the disturbed magnetometer relative to its offset: 0.57-2.13 % before); the
-// older tunnel scenario (three bends, a stop, a faster straight) reaches 2.08-2.17 %
-// (docs/hde.md, "The misses"). The tunnel's bound is what the deployment does, so it cannot
-// get worse unnoticed.
+// PDR-only up to 25-31 %). Met on these seeds since stop 26 (straight-path mode measures the
+// disturbed magnetometer against its offset; HDE's white heading noise is the gyro's alone):
+// tunnel-bend 0.33-0.82 %, tunnel 1.25-1.70 % (0.57-2.13 and 2.05-2.62 % before). Of seeds 4-8
+// the tunnel misses it on two (2.16, 3.04 %: docs/hde.md).
 TEST_F(AutoDeployment, TunnelsWithBends) {
-  const std::map<std::string, double> bound = {{"tunnel-bend", 2.0}, {"tunnel", 2.3}};
+  const std::map<std::string, double> bound = {{"tunnel-bend", 2.0}, {"tunnel", 2.0}};
   for (const char* scenario : {"tunnel", "tunnel-bend"}) {
     calibrate_on_a_previous_walk(scenario);
     for (int seed : {1, 2, 3}) {
@@ -269,15 +268,14 @@ TEST_F(AutoDeployment, RealLordWalks) {
     const char* sensor;
     double max_mean_pct, max_max_pct;  // bounds: issue 11's targets (see below for 31)
   };
-  // Targets: mean <= 0.5 %, max <= 1.2 %. Missed on walk 31 (mean 0.50 %, max 2.64 %: its
-  // worst stride is a 1.1-m sideways step in the last U-turn, the same with or without any
-  // heading aid, docs/accuracy.md; no heading correction moves a position already walked) and
-  // on walk 35 (0.68 / 1.38 %): its grid, now 0.42 deg from the GCPs' corridors (1.38 deg
-  // when legs were averaged, docs/hde.md), no longer cancels the 3-5 deg the PDR gains on its
-  // first leg (0.50 / 1.11 % then). Their bounds are what the deployment does.
-  const Walk walks[] = {{31, "lord-3dm-gx5-25", 0.52, 2.7}, {32, "lord-3dm-gx5-25", 0.5, 1.2},
-                        {33, "lord-3dm-gx5-25", 0.5, 1.2},  {34, "lord-3dm-gx5-25", 0.5, 1.2},
-                        {35, "lord-3dm-gx5-25", 0.69, 1.4}, {39, "lord-3dm-gx5-25", 0.5, 1.2}};
+  // Targets: mean <= 0.5 %, max <= 1.2 %. Missed on walk 31's max (2.64 %: its worst stride
+  // is a 1.1-m sideways step in the last U-turn, the same with or without any heading aid,
+  // docs/accuracy.md; no heading correction moves a position already walked): its bound is
+  // what the deployment does. Walk 35 (0.50 / 1.11 %) missed them in stop 25 (0.68 / 1.38 %),
+  // until HDE stopped taking the PDR's whole variance growth as white heading noise.
+  const Walk walks[] = {{31, "lord-3dm-gx5-25", 0.5, 2.7}, {32, "lord-3dm-gx5-25", 0.5, 1.2},
+                        {33, "lord-3dm-gx5-25", 0.5, 1.2}, {34, "lord-3dm-gx5-25", 0.5, 1.2},
+                        {35, "lord-3dm-gx5-25", 0.5, 1.2}, {39, "lord-3dm-gx5-25", 0.5, 1.2}};
   for (const Walk& w : walks) {
     const std::string in = kLord + std::to_string(w.n), tag = (dir_ / std::to_string(w.n)).string();
     capture("run --config " + (dir_ / "auto.yaml").string() + " --sensor " + w.sensor + " --input " + in +

@@ -174,6 +174,7 @@ inline pdrnav::hde::HdeParams default_params(pdrnav::hde::Mode mode = pdrnav::hd
   p.resume_legs = 3;
   p.learn_legs = 2;
   p.turn_noise_fraction = 0.01;
+  p.heading_noise_rad2_s = 4.9e-3 * kDeg * kDeg;
   p.leg.window_strides = 4;
   p.leg.spread_rad = 6.0 * kDeg;
   p.leg.min_stride_m = 0.5;

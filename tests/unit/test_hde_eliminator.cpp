@@ -429,8 +429,8 @@ double tunnel_after_bend_error_deg(bool magnetometer, unsigned seed) {
 TEST(HdeEliminator, AMagneticHeadingCarriesTheHeadingThroughABend) {
   // Straight-path mode alone carries the drift of the stretch before the bend through it, and
   // the stretch after starts from what that gathered (90 deg/h over the bend's 230 s, partly
-  // learnt back: 0.9-2.1 deg left here). The disturbed magnetometer's offset, learnt on the
-  // first stretch, tells how far the heading turned in the bend: 0.5-1.3 deg left, at the
+  // learnt back: 1.0-2.2 deg left here). The disturbed magnetometer's offset, learnt on the
+  // first stretch, tells how far the heading turned in the bend: 0.65-1.2 deg left, at the
   // default weight (40 deg a footfall: it trusts the rails' pattern to average out only over
   // hundreds of strides).
   double sum_alone = 0.0, sum_with = 0.0;
@@ -439,6 +439,7 @@ TEST(HdeEliminator, AMagneticHeadingCarriesTheHeadingThroughABend) {
     const double with = tunnel_after_bend_error_deg(true, seed);
     EXPECT_GT(std::abs(alone), 0.8) << "seed " << seed;
     EXPECT_LT(std::abs(with), 0.7 * std::abs(alone)) << "seed " << seed << ": " << with << " against " << alone;
+    std::printf("[ figures  ] seed %u: %.2f without, %.2f with\n", seed, alone, with);
     sum_alone += std::abs(alone);
     sum_with += std::abs(with);
   }

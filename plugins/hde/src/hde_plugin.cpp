@@ -112,6 +112,12 @@ hde::HdeParams read_params(const Host& h) {
   // A turn costs a foot-mounted MEMS INS ~1 % of its angle (gyro scale factor, 0.1-0.5 % on
   // datasheets, and the foot's swing dynamics); the PDR's variance does not grow for it.
   p.turn_noise_fraction = bounded(h, "turn_noise_pct", 1.0, 0.0, 100.0) / 100.0;
+  // The gyro's angle random walk: the white part of the heading noise (the PDR's variance
+  // growth holds its inflated gyro noise and its bias uncertainty, which the drift state
+  // models). 4.9e-3 deg^2/s is the reference design's nIMU, 4.2 deg/sqrt(h), as the
+  // magnetometer module's filter has it; MEMS foot units range from 0.3 (LORD 3DM-GX5) to
+  // 5 deg/sqrt(h).
+  p.heading_noise_rad2_s = bounded(h, "heading_noise_deg2_s", 4.9e-3, 0.0, 1e6) * kDeg * kDeg;
   // The PDR re-estimates its gyro bias in rests: its drift changes, so must the residual.
   p.follow_pdr_bias = h.boolean("follow_pdr_bias", true);
   // A rest tells the PDR its bias: what drift is left is what the PDR still does not know.

@@ -107,9 +107,13 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
   last_event_.clear();
   taken_back_now_ = false;
 
-  // White heading noise since the last footfall: the PDR's own variance growth (it never
-  // shrinks the truth: a ZUPT does not observe heading), plus the turn term.
-  double q = started_ ? std::max(0.0, in.pdr_heading_variance_rad2 - last_pdr_variance_) : 0.0;
+  // White heading noise since the last footfall: the gyro's angle random walk, at most what
+  // the PDR's own variance grew by (a ZUPT does not observe heading), plus the turn term. Not
+  // all of the PDR's growth: its gyro noise is inflated for the stance updates, and its bias
+  // uncertainty is the drift that d models; as white noise here they let c forget within a
+  // minute what the handover or the last leg fixed (docs/hde.md, stop 26).
+  const double pdr_growth = started_ ? std::max(0.0, in.pdr_heading_variance_rad2 - last_pdr_variance_) : 0.0;
+  double q = std::min(pdr_growth, p_.heading_noise_rad2_s * std::max(0.0, in.dt_s));
   last_pdr_variance_ = in.pdr_heading_variance_rad2;
   q += sq(p_.turn_noise_fraction * in.motion_heading_increment_rad);
   // The PDR's drift is (true - estimated) vertical bias; when its estimate rises by b, the

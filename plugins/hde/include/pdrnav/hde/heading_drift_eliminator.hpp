@@ -45,6 +45,9 @@ struct HdeParams {
   double first_leg_m = 30.0;       // with an absolute heading, one straight leg this long does (0: never)
   bool learn_in_shadow = false;    // learn the grid while inactive
   double turn_noise_fraction = 0.0;  // heading error gained per radian turned (1 sigma)
+  // White heading noise (the gyro's angle random walk), rad^2/s; the PDR's own variance growth
+  // caps it. A huge value: the PDR's growth as it is (before stop 26).
+  double heading_noise_rad2_s = 0.0;
   bool follow_pdr_bias = true;       // carry the PDR's own bias changes into the drift rate
   // After a rest (the PDR's zero angular rate update saw its bias) with no stride measured
   // since the last one, measure the residual drift as 0 with the PDR's own vertical-bias
