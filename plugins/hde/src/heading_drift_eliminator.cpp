@@ -511,8 +511,8 @@ bool HeadingDriftEliminator::measure(DriftFilter& f, const LegStride& s, double 
 // local disturbance's mean: learnt from the first headings after activation, when c is the
 // handed-over heading (an absolute one at a tunnel portal), then held by the stretches, so that
 // through a bend, where no stretch says anything, z tells how the heading turned. The rails'
-// pattern (several degrees, tens of metres long) averages out over the strides; a gross reading
-// (a passing train, a steel door) is refused by the gate.
+// pattern (several degrees, tens of metres long) averages out over the strides; the gate
+// refuses only a gross reading (at the default weight, over ~120 deg off).
 void HeadingDriftEliminator::observe_magnetometer(const FootfallInput& in) {
   if (!p_.use_magnetometer || !std::isfinite(in.mag_heading_rad)) return;
   if (in.mag_calibration != mag_calibration_) {
