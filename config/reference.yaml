@@ -34,6 +34,7 @@ pdr:
     adaptive_horizon_s: 1.0      # memory of the valley and peak, s (about one gait cycle)
     min_stance_s: 0.03           # still periods shorter than this make no footfall, s
     velocity_gate_chi2: 16.0     # a new stance needs v^T (P_vv + R)^-1 v <= this (0 = off); rejects mid-swing coasting
+    velocity_gate_max_s: 3.0     # ... until no footfall has been accepted this long: then the INS has lost its velocity (a clipped or aliased swing) and the gate yields (0 = never), s
     stance_motion_window_s: 0.5  # a stance this long must show a still foot: over the last window ... (0 = off), s
     stance_max_velocity_mps: 0.2 # ... the velocity its updates took out stays below this (a rolling foot's), else it is a slow motion: the stance ends, those updates are taken back, m/s
 

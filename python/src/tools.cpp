@@ -107,11 +107,16 @@ py::array_t<T> owned(std::unique_ptr<std::vector<T>> v, std::vector<py::ssize_t>
 }
 
 py::dict simulate(const py::object& scenario, std::optional<std::uint64_t> seed, std::optional<double> rate_hz,
-                  bool ideal, const py::object& igrf_coeffs) {
+                  bool ideal, const py::object& igrf_coeffs, const std::optional<std::string>& sampling) {
   sim::SimulationOptions o;
   o.seed = seed;
   o.rate_hz = rate_hz;
   o.ideal = ideal;
+  if (sampling) {
+    if (*sampling != "point" && *sampling != "average")
+      throw py::value_error("sampling: expected 'point' or 'average', got '" + *sampling + "'");
+    o.sampling = *sampling == "average" ? sim::ImuSampling::average : sim::ImuSampling::point;
+  }
   if (!igrf_coeffs.is_none()) o.igrf_coefficients = fspath(igrf_coeffs);
   sim::WalkSimulator simulator(sim::Scenario::load(fspath(scenario)), o);
   // Filled without the GIL, then handed to NumPy as they are (no copy).
@@ -234,7 +239,7 @@ gcp_file: *_GCP.csv; stride_times: default the matching *_strideIndex_timestamp_
 Returns the dict `pdrnav evaluate --gcp --json` prints (mean_m, max_m, final_m, mean_pct,
 max_pct, final_pct of the GCP distance, ...) plus per_stride, a dict of arrays.)doc");
   m.def("simulate", &simulate, "scenario"_a, "seed"_a = py::none(), py::kw_only(), "rate_hz"_a = py::none(),
-        "ideal"_a = false, "igrf_coeffs"_a = py::none(),
+        "ideal"_a = false, "igrf_coeffs"_a = py::none(), "sampling"_a = py::none(),
         R"doc(Simulate a walk, in memory (what `pdrnav simulate` writes to files).
 
 Returns a dict: samples, N x 10 [t, gyro xyz rad/s, accel xyz m/s^2, mag xyz uT] (the

@@ -133,7 +133,7 @@ inline void expect_same_run_config(const RunConfig& a, const RunConfig& b, Scala
   EXPECT_EQ(at.clock_jump_s, bt.clock_jump_s);
   EXPECT_EQ(at.min_rate_hz, bt.min_rate_hz);
 
-  [[maybe_unused]] const auto& [d1, d2, d3, d4, d5, d6, d7, d8, d9, d10, d11, d12] = a.pdr.detector;
+  [[maybe_unused]] const auto& [d1, d2, d3, d4, d5, d6, d7, d8, d9, d10, d11, d12, d13] = a.pdr.detector;
   const DetectorParameters &ad = a.pdr.detector, &bd = b.pdr.detector;
   EXPECT_EQ(ad.window_s, bd.window_s);
   EXPECT_EQ(ad.sigma_accel_mps2, bd.sigma_accel_mps2);
@@ -145,6 +145,7 @@ inline void expect_same_run_config(const RunConfig& a, const RunConfig& b, Scala
   EXPECT_EQ(ad.adaptive_horizon_s, bd.adaptive_horizon_s);
   EXPECT_EQ(ad.min_stance_s, bd.min_stance_s);
   EXPECT_EQ(ad.velocity_gate_chi2, bd.velocity_gate_chi2);
+  EXPECT_EQ(ad.velocity_gate_max_s, bd.velocity_gate_max_s);
   EXPECT_EQ(ad.stance_motion_window_s, bd.stance_motion_window_s);
   EXPECT_EQ(ad.stance_max_velocity_mps, bd.stance_max_velocity_mps);
 

@@ -1,5 +1,5 @@
 // The PDR core where the foundation failed on unseen data (issue 9): a log that starts in
-// motion, high sample rates, a foot raised and lowered in place (slow, not still), a log with
+// motion, high and low sample rates, an INS that lost its velocity, a foot raised and lowered in place (slow, not still), a log with
 // no stance at all, and the rolling foot whose stance motion a plain ZUPT erases.
 #include <gtest/gtest.h>
 
@@ -122,6 +122,55 @@ TEST_F(CoreStarts, HighSampleRatesAreTracked) {
     EXPECT_NEAR(json_number(score, "stride_ratio"), 1.0, 0.01) << rate;
     fs::remove_all(sim);
   }
+}
+
+// Low rates, sampled two ways: at the sample's instant (no anti-alias filter: the heel
+// strike's 40 Hz burst aliases, and every swing lands with a velocity error the filter's
+// model does not admit) and as the mean over the interval (an oversampling sensor).
+// Before the velocity gate yielded, the first gave 26 footfalls of 265 at 60 Hz.
+TEST_F(CoreStarts, LowSampleRatesAreTrackedWithAndWithoutAntiAliasing) {
+  for (const char* sampling : {"point", "average"}) {
+    for (double rate : {60.0, 100.0}) {
+      const std::string out = (dir_ / ("low_" + std::string(sampling) + std::to_string(static_cast<int>(rate)))).string();
+      cli("simulate --scenario '" + kConfig + "/scenarios/short.yaml' --output '" + out + "' --seed 1 --rate " +
+          std::to_string(rate) + " --sampling " + sampling + " --json");
+      const std::string json = run(out + "/imu.csv", out + "/track.csv");
+      const std::string score = cli("evaluate --truth '" + out + "' '" + out + "/track.csv' --align 5 --json");
+      std::printf("[ figures  ] short at %.0f Hz, %s sampling: %.0f footfalls, missed %.0f, mean %.2f %% max %.2f %%, "
+                  "stride ratio %.4f\n",
+                  rate, sampling, json_number(json, "footfalls"), json_number(score, "missed"),
+                  json_number(score, "mean_pct"), json_number(score, "max_pct"), json_number(score, "stride_ratio"));
+      EXPECT_LE(json_number(score, "missed"), 3.0) << sampling << " " << rate;
+      EXPECT_LE(json_number(json, "footfalls"), 265.0 + 5.0) << sampling << " " << rate;
+      EXPECT_NEAR(json_number(score, "stride_ratio"), 1.0, 0.01) << sampling << " " << rate;
+      EXPECT_LT(json_number(score, "mean_pct"), 3.0) << sampling << " " << rate;
+    }
+  }
+}
+
+// A run (walk 35) read as a plain canonical CSV: the profile that says where its gyro clips
+// (500 deg/s) is not there, so the clipped swings leave velocity errors the filter does not
+// expect and the velocity gate refuses the stances after them. No swing lasts 3 s: then the
+// gate yields, and the walk is tracked again (with the clipping unmodelled its heading is
+// poor; the point is that it is not lost). With the gate never yielding: 5 footfalls of 29.
+TEST_F(CoreStarts, AnInsThatLostItsVelocityFindsItsStancesAgain) {
+  const std::string canonical = (dir_ / "walk35.csv").string();
+  cli("convert --input '" + kData + "/lord-3dm-gx5-25/SensorConnectData_35.csv.gz' --sensor lord-3dm-gx5-25 --output '" +
+      canonical + "'");
+  const std::string never = write("never.yaml", "version: 1\npdr:\n  detector:\n    velocity_gate_max_s: 0\n");
+  const std::string json_never = run(canonical, (dir_ / "never.csv").string(), "", never);
+  const std::string json = run(canonical, (dir_ / "track.csv").string());
+  const auto truth = eval::read_gcp_ground_truth(kData + "/lord-3dm-gx5-25/SensorConnectData_35_GCP.csv",
+                                                 kData + "/lord-3dm-gx5-25/SensorConnectData_35_strideIndex_timestamp_gcpX_gcpY.csv");
+  const eval::GcpScore score = eval::score_gcp(eval::read_track_csv((dir_ / "track.csv").string()), truth);
+  std::printf("[ figures  ] walk 35 without its gyro range: %.0f footfalls (gate never yielding: %.0f), %zu of %zu strides "
+              "missed\n",
+              json_number(json, "footfalls"), json_number(json_never, "footfalls"), score.missed, score.strides);
+  EXPECT_LT(json_number(json_never, "footfalls"), 10.0);
+  EXPECT_GE(json_number(json, "footfalls"), 25.0);
+  EXPECT_LE(score.missed, 4u);
+  EXPECT_NE(json.find("stances taken although the INS velocity disagreed"), std::string::npos) << json;
+  EXPECT_EQ(json_never.find("stances taken although"), std::string::npos);
 }
 
 // A log in which the sensor is never still (here: only the swing of one stride, repeated) is a

@@ -154,6 +154,14 @@ TEST_F(EvalTruth, SampleTruthInterpolatesAndUnwrapsHeading) {
   const auto one = write("one.csv", "t,x,y,z,heading_deg,stance,context\n5,1,2,3,4,1,x\n");
   ASSERT_EQ(sample_truth(one, {5.0}).size(), 1u);
 
+  // A track CSV rounds times to 0.1 ms: a last footfall that far past the last sample is it.
+  const auto rounded = sample_truth(path, {3.00005});
+  ASSERT_EQ(rounded.size(), 1u);
+  EXPECT_NEAR(rounded[0].y, 8.0, kTol);
+  EXPECT_NEAR(rounded[0].path_m, 9.0, kTol);
+  EXPECT_EQ(rounded[0].context, "indoor");
+  expect_input_error([&] { sample_truth(path, {3.0002}); }, path, 0, "before the track's footfall at t=3.0002 s");
+
   expect_input_error([&] { sample_truth(path, {0.5}); }, path, 0, "starts at t=1 s");
   expect_input_error([&] { sample_truth(path, {1.0, 3.5}); }, path, 0,
                      "ends at t=3 s, before the track's footfall at t=3.5 s");

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -209,6 +210,43 @@ TEST(SimScenario, ErrorsNameFileLineAndKey) {
   const std::string date = message("site: {date: 2025-13-45}\nsegments: [{type: stop, duration_s: 1}]\n");
   EXPECT_NE(date.find("bad.yaml:1: site.date"), std::string::npos) << date;
   EXPECT_NE(message("segments: []\n").find("bad.yaml:1: segments"), std::string::npos);
+}
+
+// `imu.sampling: average` is the mean of the motion over each sample's interval: at 60 Hz it
+// matches the mean of a 960 Hz ideal log over the same interval, which the instant does not
+// (the heel strike's 40 Hz burst). A bad value names its key.
+TEST(SimSensors, AverageSamplingIsTheMeanOverTheInterval) {
+  const std::string walk = "gait: {start_still_s: 1, end_still_s: 1}\nsegments: [{type: straight, length_m: 8}]\n";
+  auto samples = [&](const std::string& sampling, double rate) {
+    const Scenario sc = Scenario::parse("imu: {sampling: " + sampling + "}\n" + walk, "walk.yaml");
+    SimulationOptions o;
+    o.ideal = true;
+    o.rate_hz = rate;
+    WalkSimulator sim(sc, o);
+    std::vector<Eigen::Vector3d> accel;
+    SimSample x;
+    while (sim.next(x)) accel.push_back(x.ideal.accel);
+    return accel;
+  };
+  const auto fine = samples("point", 960.0), point = samples("point", 60.0), average = samples("average", 60.0);
+  ASSERT_EQ(point.size(), average.size());
+  double err_point = 0.0, err_average = 0.0;
+  for (std::size_t k = 1; 16 * k + 8 < fine.size() && k < point.size(); ++k) {
+    Eigen::Vector3d mean = 0.5 * (fine[16 * k - 8] + fine[16 * k + 8]);  // trapezoid over the interval
+    for (std::size_t j = 16 * k - 7; j <= 16 * k + 7; ++j) mean += fine[j];
+    mean /= 16.0;
+    err_point = std::max(err_point, (point[k] - mean).norm());
+    err_average = std::max(err_average, (average[k] - mean).norm());
+  }
+  std::printf("[ figures  ] 60 Hz vs the 960 Hz mean: point %.2f m/s^2, average %.3f m/s^2 at worst\n", err_point, err_average);
+  EXPECT_GT(err_point, 5.0);  // m/s^2: the instant misses the burst's mean by g's
+  EXPECT_LT(err_average, 0.1 * err_point);
+  try {
+    Scenario::parse("imu: {sampling: sometimes}\n" + walk, "bad.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:1: imu.sampling"), std::string::npos) << e.what();
+  }
 }
 
 namespace {

@@ -17,7 +17,7 @@ namespace pdrnav::cli {
 
 namespace {
 struct SimulateOptions {
-  std::string scenario, output, igrf;
+  std::string scenario, output, igrf, sampling;
   std::uint64_t seed = 0;
   double rate = 0.0;
   bool json = false, ideal = false, no_progress = false;
@@ -33,6 +33,10 @@ void add_simulate_command(CLI::App& app) {
   auto* rate = cmd->add_option("--rate", opt->rate, "Sample rate, Hz (default: the scenario's, 200)")
                    ->check(finite_number())
                    ->check(CLI::Range(60.0, 1000.0));
+  cmd->add_option("--sampling", opt->sampling,
+                  "point: rate and specific force at each sample's instant (no anti-alias filter); average: their "
+                  "mean over the sample interval, as an oversampling sensor outputs (default: the scenario's imu.sampling, point)")
+      ->check(CLI::IsMember({"point", "average"}));
   cmd->add_flag("--ideal", opt->ideal, "Switch every sensor error off (the exact IMU and field)");
   cmd->add_option("--igrf-coeffs", opt->igrf, "IGRF coefficient table (default: the shipped one)");
   cmd->add_flag("--json", opt->json, "Print one JSON object instead of a summary line");
@@ -47,6 +51,8 @@ void add_simulate_command(CLI::App& app) {
     if (seed->count()) o.seed = opt->seed;
     if (rate->count()) o.rate_hz = opt->rate;
     o.ideal = opt->ideal;
+    if (!opt->sampling.empty())
+      o.sampling = opt->sampling == "average" ? sim::ImuSampling::average : sim::ImuSampling::point;
     o.igrf_coefficients = opt->igrf;
     sim::WalkSimulator simulator(sim::Scenario::load(opt->scenario), o);
     ProgressBar bar("pdrnav simulate", !opt->no_progress);

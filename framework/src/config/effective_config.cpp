@@ -320,6 +320,7 @@ void write_pdr(TreeWriter& w, const PdrParameters& p) {
   num("adaptive_horizon_s", d.adaptive_horizon_s);
   num("min_stance_s", d.min_stance_s);
   num("velocity_gate_chi2", d.velocity_gate_chi2);
+  num("velocity_gate_max_s", d.velocity_gate_max_s);
   num("stance_motion_window_s", d.stance_motion_window_s);
   num("stance_max_velocity_mps", d.stance_max_velocity_mps);
   w.end_map();

@@ -48,6 +48,7 @@ void read_detector(const ConfigNode& n, DetectorParameters& p) {
   p.adaptive_horizon_s = n.number("adaptive_horizon_s", p.adaptive_horizon_s, 0.1, 60.0);
   p.min_stance_s = n.number("min_stance_s", p.min_stance_s, 0.0, 10.0);
   p.velocity_gate_chi2 = n.number("velocity_gate_chi2", p.velocity_gate_chi2, 0.0, 1e6);
+  p.velocity_gate_max_s = n.number("velocity_gate_max_s", p.velocity_gate_max_s, 0.0, 3600.0);
   p.stance_motion_window_s = n.number("stance_motion_window_s", p.stance_motion_window_s, 0.0, 10.0);
   p.stance_max_velocity_mps = n.number("stance_max_velocity_mps", p.stance_max_velocity_mps, 0.01, 10.0);
   if (p.adaptive_max_threshold < p.threshold)

@@ -77,6 +77,7 @@ void PdrCore::start(const AlignmentResult& a) {
   motion_ring_.assign(static_cast<std::size_t>(std::max(0.0, std::round(params_.detector.stance_motion_window_s * rate))),
                       MotionStep{});
   motion_filled_ = 0;
+  gate_landing_var_ = 0.0;
   ring_.assign(window_, Pending{});
   ring_gyro_.assign(2 * window_, Eigen::Vector3d::Zero());
   ring_accel_.assign(2 * window_, Eigen::Vector3d::Zero());
@@ -130,7 +131,10 @@ bool PdrCore::navigate(const ImuSample& sample, double dt) {
   if (pushed_ < static_cast<std::uint64_t>(window_)) return false;
   const std::size_t first = pushed_ % window_;  // oldest sample of the window
   decision_ = detector_->decide(detector_->statistic(&ring_gyro_[first], &ring_accel_[first], 1));
-  if (decision_.still && !in_stance_) decision_.still = velocity_consistent_with_rest();
+  if (decision_.still && !in_stance_) {
+    decision_.still = velocity_consistent_with_rest() || velocity_gate_yields(sample.t);
+    if (decision_.still) note_landing();
+  }
 
   bool closed = false;
   // The first window's older half is never a window centre: it takes the first decision.
@@ -159,9 +163,32 @@ bool PdrCore::velocity_consistent_with_rest() const {
   const double gate = params_.detector.velocity_gate_chi2;
   if (gate <= 0) return true;
   Eigen::Matrix3d s = filter_.covariance().block<3, 3>(ErrorStateFilter::kVel, ErrorStateFilter::kVel);
-  s.diagonal().array() += params_.filter.zupt_noise_mps * params_.filter.zupt_noise_mps;
+  s.diagonal().array() += params_.filter.zupt_noise_mps * params_.filter.zupt_noise_mps + gate_landing_var_;
   const Eigen::Vector3d& v = ins_.state().v;
   return v.dot(s.llt().solve(v)) <= gate;
+}
+
+bool PdrCore::velocity_gate_yields(double t) {
+  const double max_s = params_.detector.velocity_gate_max_s;
+  const double last = have_footfall_ ? footfall_.t : stats_.aligned_at_t;
+  if (max_s <= 0 || t - last < max_s) return false;
+  // The velocity the gate refused is the INS's error now, not the foot's: make the stance
+  // update take it as velocity (not as tilt or bias through the cross-covariances).
+  const double v2 = ins_.state().v.squaredNorm();
+  filter_.add_velocity_variance(v2);
+  gate_landing_var_ = std::max(gate_landing_var_, v2);
+  ++stats_.gate_yields;
+  return true;
+}
+
+void PdrCore::note_landing() {
+  // Peak-following with a memory of about ten landings: errors that persist keep the gate
+  // open; once the swings land clean again the gate is the filter's own.
+  constexpr double kDecayPerLanding = 0.9;
+  if (gate_landing_var_ <= 0) return;
+  gate_landing_var_ = std::max(kDecayPerLanding * gate_landing_var_, ins_.state().v.squaredNorm());
+  const double r = params_.filter.zupt_noise_mps;
+  if (gate_landing_var_ < r * r) gate_landing_var_ = 0.0;
 }
 
 void PdrCore::apply(const ErrorStateFilter::Vector& dx, bool standing) {

@@ -148,6 +148,12 @@ std::vector<TruthPose> sample_truth(const std::string& truth_path,
     path_prev += step;
     std::swap(prev, cur);
   }
+  // A track CSV rounds its times to 0.1 ms, so the last footfall of a log whose rate does not
+  // divide that (e.g. 600 Hz) may read up to 50 us past the truth's last sample: it is that pose.
+  constexpr double kTrackTimeResolutionS = 1e-4;
+  for (; k < times.size() && times[k] <= prev.t + kTrackTimeResolutionS; ++k) {
+    out.push_back({times[k], prev.x, prev.y, prev.z, wrap360(prev.heading_deg), path_prev, prev.context});
+  }
   if (k < times.size()) {
     throw InputError(truth_path, 0,
                      "ends at t=" + shortest(prev.t) + " s, before the track's footfall at t=" +

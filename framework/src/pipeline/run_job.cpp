@@ -81,6 +81,10 @@ std::vector<std::string> run_warnings(const RunRequest& req, const RunSummary& s
                   s.late_absolute->turn_deg > 0 ? "low" : "high");
     w.push_back(line);
   }
+  if (s.pdr.gate_yields)
+    w.push_back(u(s.pdr.gate_yields) +
+                " stances taken although the INS velocity disagreed: no footfall for pdr.detector.velocity_gate_max_s, "
+                "so the INS had lost its velocity (e.g. a swing beyond the gyro's range, or an aliased log)");
   if (s.pdr.slow_motions)
     w.push_back(u(s.pdr.slow_motions) + " stances ended by a slow motion of the foot (not still: raised or slid)");
   if (s.samples_not_passed) w.push_back(u(s.samples_not_passed) + " samples of over-long strides not passed to the aids");

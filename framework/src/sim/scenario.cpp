@@ -322,6 +322,9 @@ Scenario from_root(const ConfigNode& root) {
   if (auto gait = root.find_child("gait")) parse_gait(*gait, sc.gait);
   if (auto imu = root.find_child("imu")) {
     sc.imu.enabled = imu->boolean("errors", true);
+    const std::string sampling = imu->text("sampling", "point");
+    if (sampling == "average") sc.imu.sampling = ImuSampling::average;
+    else if (sampling != "point") imu->fail("sampling", "expected point or average, got '" + sampling + "'");
     if (auto g = imu->find_child("gyro")) parse_triad(*g, sc.imu.gyro, true);
     if (auto a = imu->find_child("accel")) parse_triad(*a, sc.imu.accel, false);
     imu->reject_unknown_keys();

@@ -1,5 +1,6 @@
 #include "pdrnav/sim/walk_simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -12,10 +13,11 @@ namespace {
 
 constexpr double kG = 9.80665;
 
-Scenario checked_rate(Scenario sc, const SimulationOptions& o) {
+Scenario with_options(Scenario sc, const SimulationOptions& o) {
   if (o.rate_hz) sc.rate_hz = *o.rate_hz;
   if (!(sc.rate_hz >= 60.0 && sc.rate_hz <= 1000.0))
     throw ConfigError("rate " + std::to_string(sc.rate_hz) + " Hz out of range: must be 60 to 1000");
+  if (o.sampling) sc.imu.sampling = *o.sampling;
   if (o.ideal) {
     sc.imu.enabled = false;
     sc.magnetometer.enabled = false;
@@ -32,7 +34,7 @@ geo::MagneticField site_field(const Scenario& sc, const SimulationOptions& o) {
 }  // namespace
 
 WalkSimulator::WalkSimulator(Scenario scenario, const SimulationOptions& o)
-    : scenario_(checked_rate(std::move(scenario), o)),
+    : scenario_(with_options(std::move(scenario), o)),
       seed_(o.seed.value_or(scenario_.seed)),
       rate_(scenario_.rate_hz),
       year_(geo::decimal_year_from_iso_date(scenario_.site.date)),
@@ -49,8 +51,22 @@ bool WalkSimulator::next(SimSample& s) {
   s.truth = trajectory_.evaluate(t);
   const FootState& f = s.truth;
   s.ideal.t = s.measured.t = t;
-  s.ideal.gyro = f.omega_b;
-  s.ideal.accel = f.r_nb.transpose() * (f.a + Eigen::Vector3d(0.0, 0.0, kG));  // f = R^T (a - g)
+  if (scenario_.imu.sampling == ImuSampling::average) {
+    // The mean over [t - dt/2, t + dt/2] by the midpoint rule; 16 points sample the heel
+    // strike's 40 Hz burst at 960 Hz and more at every rate.
+    constexpr int kPoints = 16;
+    s.ideal.gyro.setZero();
+    s.ideal.accel.setZero();
+    for (int k = 0; k < kPoints; ++k) {
+      const double tk = t + ((k + 0.5) / kPoints - 0.5) / rate_;
+      const FootState fk = trajectory_.evaluate(std::clamp(tk, 0.0, trajectory_.duration()));
+      s.ideal.gyro += fk.omega_b / kPoints;
+      s.ideal.accel += fk.r_nb.transpose() * (fk.a + Eigen::Vector3d(0.0, 0.0, kG)) / kPoints;
+    }
+  } else {
+    s.ideal.gyro = f.omega_b;
+    s.ideal.accel = f.r_nb.transpose() * (f.a + Eigen::Vector3d(0.0, 0.0, kG));  // f = R^T (a - g)
+  }
   s.ideal.mag = f.r_nb.transpose() * environment_.field_uT(f.p);
   s.ideal.has_mag = s.measured.has_mag = true;
   imu_.apply(s.ideal.gyro, s.ideal.accel, s.measured.gyro, s.measured.accel);

@@ -53,17 +53,9 @@ class HeadingAid {
   // says whether an absolute heading has ever set it (else it is relative to the
   // conventional initial heading, whatever its variance). `earlier` are the outputs of the
   // instances configured before this one, at this footfall (the aid_output service, ABI 1.5).
-  // The default calls the 0.7 signature below, so an aid written for 0.7 still works.
   virtual HeadingOutput on_footfall(const Footfall& footfall, std::span<const NavigatedSample> samples,
                                     double fused_heading_rad, double fused_variance_rad2, bool fused_absolute,
-                                    std::span<const AidReport> /*earlier*/) {
-    return on_footfall(footfall, samples, fused_heading_rad, fused_variance_rad2, fused_absolute);
-  }
-  // Deprecated: 0.7's signature, without the earlier aids' outputs; removed in 0.9
-  // (docs/changes.md). Override the one above.
-  virtual HeadingOutput on_footfall(const Footfall&, std::span<const NavigatedSample>, double, double, bool) {
-    return {};
-  }
+                                    std::span<const AidReport> earlier) = 0;
   // Why the instance was taken out of the run (an isolated plugin that crashed, exited or
   // hung: "crashed (Segmentation fault) at footfall 41 (t = 52.3 s)"); empty while it works.
   // A disabled instance says nothing (kind none) for the rest of the run.

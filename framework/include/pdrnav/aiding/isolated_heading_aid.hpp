@@ -31,7 +31,6 @@ class IsolatedHeadingAid final : public IsolatedPlugin<IsolatedHeadingAid, Headi
 
   void seed(double fused_heading_rad, double variance_rad2) override;
   void set_active(bool active) override;
-  using HeadingAid::on_footfall;  // the deprecated 0.7 overload stays visible
   HeadingOutput on_footfall(const Footfall& footfall, std::span<const NavigatedSample> samples,
                             double fused_heading_rad, double fused_variance_rad2, bool fused_absolute,
                             std::span<const AidReport> earlier) override;

@@ -31,7 +31,6 @@ class PluginHeadingAid final : public HeadingAid {
   const std::string& type() const override { return library_->info().name; }
   void seed(double fused_heading_rad, double variance_rad2) override;
   void set_active(bool active) override;
-  using HeadingAid::on_footfall;  // the deprecated 0.7 overload stays visible
   // Absolute headings come back wrapped to [0, 2pi), corrections to (-pi, pi].
   HeadingOutput on_footfall(const Footfall& footfall, std::span<const NavigatedSample> samples,
                             double fused_heading_rad, double fused_variance_rad2, bool fused_absolute,

@@ -31,6 +31,7 @@ struct PdrStats {
   std::uint64_t saturated_samples = 0;  // gyro at its range limit
   std::uint64_t accel_saturated_samples = 0;  // accelerometer at its range limit
   std::uint64_t slow_motions = 0;       // stances ended because the foot moved slowly (not still)
+  std::uint64_t gate_yields = 0;        // stances taken against the velocity gate: the INS had lost its velocity
   std::uint64_t alignment_restarts = 0;
   double aligned_at_t = 0.0;
   bool aligned_in_motion = false;       // on a walking stance (the log starts in motion), not in a rest
@@ -98,6 +99,8 @@ class PdrCore {
   bool accel_clipped(const ImuSample& s) const;
   void inflate_for_accel_clipping(const Pending& p, bool clipped);
   bool velocity_consistent_with_rest() const;
+  bool velocity_gate_yields(double t);
+  void note_landing();
   // standing: the correction was made while the walker stood (counted as a rest correction).
   void apply(const ErrorStateFilter::Vector& dx, bool standing = false);
   void accumulate_stance(const Pending& p, const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel);
@@ -173,6 +176,10 @@ class PdrCore {
 
   Footfall footfall_;
   bool have_footfall_ = false;
+  // Landing velocity errors the INS showed since the gate last had to yield (m^2/s^2, 0 until
+  // then): the gate's variance admits them, so a log whose every swing ends with such an
+  // error (clipped, aliased) is gated against its own errors, not refused stride after stride.
+  double gate_landing_var_ = 0.0;
   // Navigated samples of the current stride (record_stride_samples).
   bool record_ = false;
   std::size_t record_max_ = 0;

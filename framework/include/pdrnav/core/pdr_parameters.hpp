@@ -42,6 +42,12 @@ struct DetectorParameters {
   // after a missed stance the gate opens by itself, so a drifted velocity cannot lock the ZUPT
   // out. 0 disables the gate.
   double velocity_gate_chi2 = 16.0;
+  // ... unless the INS's own error model is wrong: a swing the gyro clipped beyond its known
+  // range, or an aliased heel strike, leaves a velocity error P_vv never admits, and the gate
+  // would then refuse every stance after it (a walk lost for good). No swing lasts seconds,
+  // so once no footfall has been accepted for velocity_gate_max_s the gate yields: the next
+  // still period is a stance, its velocity uncertain by the velocity itself. 0 = never.
+  double velocity_gate_max_s = 3.0;
   // A stance needs a foot that is still, not slow: a foot raised or slid slowly is as quiet to
   // SHOE as one at rest, and the updates would erase its motion. Once a stance has lasted
   // stance_motion_window_s, the velocity its updates took out over the last window (their

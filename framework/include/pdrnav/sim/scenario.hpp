@@ -83,8 +83,16 @@ struct TriadErrors {
   double lsb = 0.0;
 };
 
+// How a sample relates to the motion: `point` reads the rate and specific force at the
+// sample's instant (an ideal sampler with no anti-alias filter: a heel strike's 40 Hz burst
+// aliases at 60-100 Hz); `average` is their mean over the sample interval centred on it (a
+// sensor that samples fast inside and outputs the mean, as oversampling MEMS and
+// delta-angle/delta-velocity IMUs do).
+enum class ImuSampling { point, average };
+
 struct ImuErrorParameters {
   bool enabled = true;
+  ImuSampling sampling = ImuSampling::point;
   TriadErrors gyro;
   TriadErrors accel;
   ImuErrorParameters();  // the Memsense nIMU defaults (docs/simulator.md)

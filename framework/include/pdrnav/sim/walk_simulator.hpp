@@ -23,6 +23,7 @@ struct SimulationOptions {
   std::optional<std::uint64_t> seed;  // default: the scenario's
   std::optional<double> rate_hz;      // default: the scenario's (60-1000)
   bool ideal = false;                 // switch every sensor error off
+  std::optional<ImuSampling> sampling;  // default: the scenario's imu.sampling (point)
   std::string igrf_coefficients;      // default: locate_igrf_coefficients()
 };
 
