@@ -97,3 +97,19 @@ def test_simulate_bad_scenario(tmp_path):
     bad.write_text("name: x\nsegments:\n  - {type: straigth, length_m: 3}\n")
     with pytest.raises(pdrnav.ConfigError, match=f"{bad}:3"):
         pdrnav.simulate(bad, 1)
+
+
+def test_simulate_sampling_as_cli(tmp_path):
+    scenario = CONFIG / "scenarios" / "short.yaml"
+    cli("simulate", "--scenario", scenario, "--output", tmp_path, "--seed", 2, "--rate", 60,
+        "--sampling", "average", "--no-progress")
+    sim = pdrnav.simulate(scenario, 2, rate_hz=60, sampling="average")
+    assert sim["meta"]["imu"]["sampling"] == "average"
+    imu = np.loadtxt(tmp_path / "imu.csv", delimiter=",", skiprows=1)
+    np.testing.assert_allclose(sim["samples"][:, 1:], imu[:, 1:], rtol=1e-8, atol=1e-12)
+    point = pdrnav.simulate(scenario, 2, rate_hz=60)
+    assert point["meta"]["imu"]["sampling"] == "point"
+    # The swings' heel-strike burst differs between the instant and the interval's mean.
+    assert np.abs(point["samples"][:, 4:7] - sim["samples"][:, 4:7]).max() > 5.0
+    with pytest.raises(ValueError, match="sampling"):
+        pdrnav.simulate(scenario, 2, sampling="sometimes")
