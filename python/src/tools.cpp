@@ -113,9 +113,8 @@ py::dict simulate(const py::object& scenario, std::optional<std::uint64_t> seed,
   o.rate_hz = rate_hz;
   o.ideal = ideal;
   if (sampling) {
-    if (*sampling != "point" && *sampling != "average")
-      throw py::value_error("sampling: expected 'point' or 'average', got '" + *sampling + "'");
-    o.sampling = *sampling == "average" ? sim::ImuSampling::average : sim::ImuSampling::point;
+    o.sampling = sim::imu_sampling_from_name(*sampling);
+    if (!o.sampling) throw py::value_error("sampling: expected 'point' or 'average', got '" + *sampling + "'");
   }
   if (!igrf_coeffs.is_none()) o.igrf_coefficients = fspath(igrf_coeffs);
   sim::WalkSimulator simulator(sim::Scenario::load(fspath(scenario)), o);

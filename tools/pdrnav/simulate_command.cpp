@@ -51,8 +51,7 @@ void add_simulate_command(CLI::App& app) {
     if (seed->count()) o.seed = opt->seed;
     if (rate->count()) o.rate_hz = opt->rate;
     o.ideal = opt->ideal;
-    if (!opt->sampling.empty())
-      o.sampling = opt->sampling == "average" ? sim::ImuSampling::average : sim::ImuSampling::point;
+    if (!opt->sampling.empty()) o.sampling = sim::imu_sampling_from_name(opt->sampling);  // checked by IsMember
     o.igrf_coefficients = opt->igrf;
     sim::WalkSimulator simulator(sim::Scenario::load(opt->scenario), o);
     ProgressBar bar("pdrnav simulate", !opt->no_progress);

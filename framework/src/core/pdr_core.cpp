@@ -78,6 +78,7 @@ void PdrCore::start(const AlignmentResult& a) {
                       MotionStep{});
   motion_filled_ = 0;
   gate_landing_var_ = 0.0;
+  gate_yield_pending_ = false;
   ring_.assign(window_, Pending{});
   ring_gyro_.assign(2 * window_, Eigen::Vector3d::Zero());
   ring_accel_.assign(2 * window_, Eigen::Vector3d::Zero());
@@ -174,10 +175,11 @@ bool PdrCore::velocity_gate_yields(double t) {
   if (max_s <= 0 || t - last < max_s) return false;
   // The velocity the gate refused is the INS's error now, not the foot's: make the stance
   // update take it as velocity (not as tilt or bias through the cross-covariances).
+  if (gate_yield_pending_) return true;  // once per stance (a clipped strike may delay its start)
   const double v2 = ins_.state().v.squaredNorm();
   filter_.add_velocity_variance(v2);
   gate_landing_var_ = std::max(gate_landing_var_, v2);
-  ++stats_.gate_yields;
+  gate_yield_pending_ = true;
   return true;
 }
 
@@ -393,6 +395,8 @@ void PdrCore::accumulate_rest_rate(const Pending& p, const Eigen::Vector3d& gyro
 void PdrCore::accumulate_stance(const Pending& p, const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel) {
   if (!in_stance_) {
     in_stance_ = true;
+    if (gate_yield_pending_) ++stats_.gate_yields;
+    gate_yield_pending_ = false;
     stance_n_ = 0;
     stance_mag_n_ = 0;
     stance_t0_ = p.s.t;

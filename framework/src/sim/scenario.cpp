@@ -312,6 +312,18 @@ void parse_segment(const ConfigNode& n, Scenario& sc, std::string& context, std:
   (void)sc;
 }
 
+}  // namespace
+
+const char* imu_sampling_name(ImuSampling s) { return s == ImuSampling::average ? "average" : "point"; }
+
+std::optional<ImuSampling> imu_sampling_from_name(std::string_view name) {
+  if (name == "point") return ImuSampling::point;
+  if (name == "average") return ImuSampling::average;
+  return std::nullopt;
+}
+
+namespace {
+
 Scenario from_root(const ConfigNode& root) {
   Scenario sc;
   sc.file = root.file();
@@ -323,8 +335,9 @@ Scenario from_root(const ConfigNode& root) {
   if (auto imu = root.find_child("imu")) {
     sc.imu.enabled = imu->boolean("errors", true);
     const std::string sampling = imu->text("sampling", "point");
-    if (sampling == "average") sc.imu.sampling = ImuSampling::average;
-    else if (sampling != "point") imu->fail("sampling", "expected point or average, got '" + sampling + "'");
+    const auto s = imu_sampling_from_name(sampling);
+    if (!s) imu->fail("sampling", "expected point or average, got '" + sampling + "'");
+    sc.imu.sampling = *s;
     if (auto g = imu->find_child("gyro")) parse_triad(*g, sc.imu.gyro, true);
     if (auto a = imu->find_child("accel")) parse_triad(*a, sc.imu.accel, false);
     imu->reject_unknown_keys();

@@ -111,7 +111,7 @@ std::string SimulationWriter::meta_json(const WalkSimulator& sim, const Simulati
   vec(w, "enu_uT", sim.environment().earth_uT());
   w.field("total_uT", f.total_nT / 1000.0).end_object();
   w.key("imu").begin_object().field("errors", sim.imu_errors().enabled());
-  w.field("sampling", sim.scenario().imu.sampling == ImuSampling::average ? "average" : "point");
+  w.field("sampling", imu_sampling_name(sim.scenario().imu.sampling));
   triad(w, "gyro", sim.imu_errors().gyro(), true);
   triad(w, "accel", sim.imu_errors().accel(), false);
   w.end_object();

@@ -180,6 +180,7 @@ class PdrCore {
   // then): the gate's variance admits them, so a log whose every swing ends with such an
   // error (clipped, aliased) is gated against its own errors, not refused stride after stride.
   double gate_landing_var_ = 0.0;
+  bool gate_yield_pending_ = false;  // the gate yielded; counted when the stance begins
   // Navigated samples of the current stride (record_stride_samples).
   bool record_ = false;
   std::size_t record_max_ = 0;

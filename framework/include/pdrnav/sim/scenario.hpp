@@ -9,6 +9,7 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -89,6 +90,8 @@ struct TriadErrors {
 // sensor that samples fast inside and outputs the mean, as oversampling MEMS and
 // delta-angle/delta-velocity IMUs do).
 enum class ImuSampling { point, average };
+const char* imu_sampling_name(ImuSampling s);
+std::optional<ImuSampling> imu_sampling_from_name(std::string_view name);  // "point" | "average"
 
 struct ImuErrorParameters {
   bool enabled = true;
