@@ -22,6 +22,8 @@ pdr:
     min_dt_fraction: 0.5         # a repeated timestamp with new data advances by this x the nominal dt
     clock_jump_s: 1.0            # a step back this long is a clock jump: a new segment (the track goes on), not a late row, s
     min_rate_hz: 40              # a log sampled slower is an error: too few samples per stance to detect and use it, Hz
+    max_bridge_s: 1.5            # a gap up to this long is bridged with the walker's last stride (0: never), s
+    bridge_heading_sigma_deg_s: 5  # heading sigma a bridged gap adds per second: the walker may have turned otherwise
 
   detector:                      # zero-velocity (stance) detector: SHOE/GLRT with an adaptive threshold
     window_s: 0.025              # SHOE window, s (odd number of samples, at least 3)

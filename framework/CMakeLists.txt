@@ -48,7 +48,7 @@ set(PDRNAV_PUBLIC_HEADERS
 list(APPEND PDRNAV_PUBLIC_HEADERS
   aiding/context_classifier.hpp aiding/heading_aid.hpp aiding/plugin_log_sink.hpp
   common/json_writer.hpp
-  core/error_state_filter.hpp core/initial_alignment.hpp core/strapdown.hpp core/zero_velocity_detector.hpp
+  core/error_state_filter.hpp core/gap_bridge.hpp core/initial_alignment.hpp core/strapdown.hpp core/zero_velocity_detector.hpp
   eval/stride_metrics.hpp
   geo/igrf_model.hpp geo/local_geodetic_frame.hpp geo/site_field.hpp
   track/mount_yaw_estimator.hpp track/track_builder.hpp)

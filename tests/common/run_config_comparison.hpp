@@ -125,13 +125,15 @@ inline void expect_same_run_config(const RunConfig& a, const RunConfig& b, Scala
   EXPECT_EQ(aa.max_accel_dev_mps2, ba.max_accel_dev_mps2);
   EXPECT_EQ(aa.initial_heading_deg, ba.initial_heading_deg);
 
-  [[maybe_unused]] const auto& [t1, t2, t3, t4, t5] = a.pdr.timing;
+  [[maybe_unused]] const auto& [t1, t2, t3, t4, t5, t6, t7] = a.pdr.timing;
   const TimingParameters &at = a.pdr.timing, &bt = b.pdr.timing;
   EXPECT_EQ(at.max_gap_s, bt.max_gap_s);
   EXPECT_EQ(at.max_step_s, bt.max_step_s);
   EXPECT_EQ(at.min_dt_fraction, bt.min_dt_fraction);
   EXPECT_EQ(at.clock_jump_s, bt.clock_jump_s);
   EXPECT_EQ(at.min_rate_hz, bt.min_rate_hz);
+  EXPECT_EQ(at.max_bridge_s, bt.max_bridge_s);
+  EXPECT_NEAR(at.bridge_heading_sigma_rad_s, bt.bridge_heading_sigma_rad_s, 1e-12);
 
   [[maybe_unused]] const auto& [d1, d2, d3, d4, d5, d6, d7, d8, d9, d10, d11, d12, d13] = a.pdr.detector;
   const DetectorParameters &ad = a.pdr.detector, &bd = b.pdr.detector;

@@ -1,5 +1,5 @@
 // The PDR core where the foundation failed on unseen data (issue 9): a log that starts in
-// motion, high and low sample rates, an INS that lost its velocity, a foot raised and lowered in place (slow, not still), a log with
+// motion, high and low sample rates, an INS that lost its velocity, gaps in the samples, a foot raised and lowered in place (slow, not still), a log with
 // no stance at all, and the rolling foot whose stance motion a plain ZUPT erases.
 #include <gtest/gtest.h>
 
@@ -171,6 +171,53 @@ TEST_F(CoreStarts, AnInsThatLostItsVelocityFindsItsStancesAgain) {
   EXPECT_LE(score.missed, 4u);
   EXPECT_NE(json.find("stances taken although the INS velocity disagreed"), std::string::npos) << json;
   EXPECT_EQ(json_never.find("stances taken although"), std::string::npos);
+}
+
+// Five 0.3-s dropouts in a real walk (a radio link losing packets), each where it falls: in a
+// swing, a stance or a corner. Integrated over in one step, a gap in a swing loses the foot's
+// rotation in it and the heading after it is off by tens of degrees; bridged with the last
+// stride, the next stance corrects what the template got wrong. A 10-s gap (the walker may
+// have gone anywhere) is not bridged.
+TEST_F(CoreStarts, GapsInTheSamplesAreBridgedWithTheLastStride) {
+  const std::string canonical = (dir_ / "walk32.csv").string();
+  cli("convert --input '" + kData + "/lord-3dm-gx5-25/SensorConnectData_32.csv.gz' --sensor lord-3dm-gx5-25 --output '" +
+      canonical + "'");
+  const auto all = lines(canonical);
+  const auto cut = [&](const std::string& name, const std::vector<double>& starts, double length) {
+    std::ofstream out((dir_ / name).string());
+    out << all.front() << "\n";
+    for (std::size_t i = 1; i < all.size(); ++i) {
+      const double t = first_number(all[i]);
+      bool lost = false;
+      for (double a : starts) lost |= t >= a && t < a + length;
+      if (!lost) out << all[i] << "\n";
+    }
+    return (dir_ / name).string();
+  };
+  const std::string gappy = cut("gaps.csv", {12.1, 24.2, 36.3, 48.4, 60.5}, 0.3);
+  const auto truth = eval::read_gcp_ground_truth(kData + "/lord-3dm-gx5-25/SensorConnectData_32_GCP.csv",
+                                                 kData + "/lord-3dm-gx5-25/SensorConnectData_32_strideIndex_timestamp_gcpX_gcpY.csv");
+  const std::string never = write("never.yaml", "version: 1\npdr:\n  timing:\n    max_bridge_s: 0\n");
+  const std::string json = run(gappy, (dir_ / "bridged.csv").string());
+  const std::string json_never = run(gappy, (dir_ / "unbridged.csv").string(), "", never);
+  const eval::GcpScore bridged = eval::score_gcp(eval::read_track_csv((dir_ / "bridged.csv").string()), truth);
+  const eval::GcpScore unbridged = eval::score_gcp(eval::read_track_csv((dir_ / "unbridged.csv").string()), truth);
+  std::printf("[ figures  ] walk 32 with five 0.3-s gaps: bridged mean %.2f %% max %.2f %% (%zu missed); integrated over "
+              "in one step %.2f %% / %.2f %% (%zu missed)\n",
+              bridged.mean_pct, bridged.max_pct, bridged.missed, unbridged.mean_pct, unbridged.max_pct, unbridged.missed);
+  EXPECT_NE(json.find("5 gaps bridged with the walker's last stride"), std::string::npos) << json;
+  EXPECT_EQ(json_number(json, "gaps_bridged"), 5.0);
+  EXPECT_EQ(json_never.find("gaps bridged"), std::string::npos);
+  EXPECT_LE(bridged.missed, 1u);
+  EXPECT_NEAR(bridged.stride_stats.stride_ratio_median, 1.0, 0.01);
+  EXPECT_LT(bridged.mean_pct, 1.2);
+  EXPECT_LT(bridged.max_pct, 2.5);
+  EXPECT_GT(unbridged.mean_pct, 3.0 * bridged.mean_pct);
+
+  const std::string long_gap = cut("long.csv", {30.0}, 10.0);
+  const std::string json_long = run(long_gap, (dir_ / "long_track.csv").string());
+  EXPECT_EQ(json_number(json_long, "gaps_bridged"), 0.0) << json_long;
+  EXPECT_NE(json_long.find("1 gaps (longest 10"), std::string::npos) << json_long;
 }
 
 // A log in which the sensor is never still (here: only the swing of one stride, repeated) is a

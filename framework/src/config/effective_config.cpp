@@ -305,6 +305,8 @@ void write_pdr(TreeWriter& w, const PdrParameters& p) {
   num("min_dt_fraction", t.min_dt_fraction);
   num("clock_jump_s", t.clock_jump_s);
   num("min_rate_hz", t.min_rate_hz);
+  num("max_bridge_s", t.max_bridge_s);
+  deg("bridge_heading_sigma_deg_s", t.bridge_heading_sigma_rad_s);
   w.end_map();
 
   w.key("detector");

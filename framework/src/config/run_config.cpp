@@ -33,6 +33,8 @@ void read_timing(const ConfigNode& n, TimingParameters& p) {
   p.min_dt_fraction = n.number("min_dt_fraction", p.min_dt_fraction, 0.0, 1.0);
   p.clock_jump_s = n.number("clock_jump_s", p.clock_jump_s, 0.05, 1e6);
   p.min_rate_hz = n.number("min_rate_hz", p.min_rate_hz, 1.0, 1e5);
+  p.max_bridge_s = n.number("max_bridge_s", p.max_bridge_s, 0.0, 60.0);
+  p.bridge_heading_sigma_rad_s = degrees(n, "bridge_heading_sigma_deg_s", p.bridge_heading_sigma_rad_s, 0.0, 1000.0);
   if (p.max_step_s < p.max_gap_s) n.fail("max_step_s", "must not be smaller than max_gap_s");
   n.reject_unknown_keys();
 }

@@ -74,6 +74,10 @@ void PdrCore::start(const AlignmentResult& a) {
   const double rate = a.nominal_dt_s > 0 ? 1.0 / a.nominal_dt_s : 100.0;
   detector_.emplace(params_.detector, rate, g);
   window_ = detector_->window_samples();
+  bridge_.reset(a.nominal_dt_s, params_.timing.max_bridge_s);
+  backlog_.clear();
+  after_gap_.clear();
+  stride_bridged_ = bridge_seam_ = seam_ahead_ = gap_open_ = false;
   motion_ring_.assign(static_cast<std::size_t>(std::max(0.0, std::round(params_.detector.stance_motion_window_s * rate))),
                       MotionStep{});
   motion_filled_ = 0;
@@ -95,14 +99,87 @@ bool PdrCore::push(const ImuSample& raw) {
   ImuSample sample = raw;  // on the navigation clock (timestamp_guard.hpp: clock jumps)
   const double dt = clock_.step(sample);
   if (dt < 0) return false;
-  if (aligned_) return navigate(sample, dt);
+  if (aligned_) {
+    const bool gap = clock_.last_step_was_gap();
+    if (gap_open_) {
+      if (!gap) {
+        after_gap_.push_back(Pending{sample, dt});
+        if (after_gap_.size() < bridge_.samples_to_match()) return false;
+        close_gap();
+        return drain();
+      }
+      close_gap();  // another gap: bridge the first with what came; this one is not bridged
+    }
+    if (gap && backlog_.empty() && params_.timing.max_bridge_s > 0) {
+      // Wait for the samples after the gap: the bridge matches its template's phase to them.
+      gap_open_ = true;
+      after_gap_.assign(1, Pending{sample, dt});
+      return false;
+    }
+    if (backlog_.empty()) {
+      bridge_.remember(sample);
+      return navigate(sample, dt);
+    }
+    backlog_.push_back(Pending{sample, dt});
+    return drain();
+  }
   check_rate();
   if (!alignment_.push(sample, dt)) return false;
   const AlignmentResult& a = alignment_.result();
   start(a);
   bool closed = false;
-  for (const auto& p : a.pending) closed |= navigate(p.sample, p.dt);
+  for (const auto& p : a.pending) {
+    bridge_.remember(p.sample);
+    closed |= navigate(p.sample, p.dt);
+  }
   return closed;
+}
+
+void PdrCore::close_gap() {
+  gap_open_ = false;
+  after_samples_.clear();
+  for (const Pending& p : after_gap_) after_samples_.push_back(p.s);
+  filled_.clear();
+  if (bridge_.fill(after_samples_, in_stance_, filled_)) {
+    double prev = bridge_.last_t();
+    const double gap = after_gap_.front().s.t - prev;
+    ++stats_.gaps_bridged;
+    stats_.bridged_s += gap;
+    for (const ImuSample& f : filled_) {
+      backlog_.push_back(Pending{f, f.t - prev, true});
+      prev = f.t;
+    }
+    after_gap_.front().dt = after_gap_.front().s.t - prev;
+    seam_ahead_ = true;
+    const auto& t = params_.timing;
+    const double sigma = t.bridge_heading_sigma_rad_s * gap;
+    filter_.add_attitude_variance(Eigen::Vector3d::UnitZ(), sigma * sigma);
+    // The tilt: the template's rotation is the last stride's; the lost one differed by its
+    // timing. A quarter of the template's rotation, at most 20 deg, lets the next stance level
+    // the foot from gravity instead of carrying the error into the following swings.
+    double rotation = 0.0;
+    for (const ImuSample& f : filled_) rotation += f.gyro.norm() * clock_.nominal_dt();
+    const double tilt = std::min(0.25 * rotation, 20.0 * std::numbers::pi / 180.0);
+    filter_.add_attitude_variance(Eigen::Vector3d::UnitX(), tilt * tilt);
+    filter_.add_attitude_variance(Eigen::Vector3d::UnitY(), tilt * tilt);
+  }
+  for (const Pending& p : after_gap_) backlog_.push_back(p);
+  after_gap_.clear();
+}
+
+bool PdrCore::drain() {
+  while (!backlog_.empty()) {
+    const Pending p = backlog_.front();
+    backlog_.pop_front();
+    if (!p.bridged) {
+      bridge_.remember(p.s);
+      // Real samples again after bridged ones: the next landing may be off (bridge_landing).
+      bridge_seam_ |= seam_ahead_;
+      seam_ahead_ = false;
+    }
+    if (navigate(p.s, p.dt, p.bridged)) return true;
+  }
+  return false;
 }
 
 void PdrCore::check_rate() {
@@ -123,9 +200,9 @@ void PdrCore::check_rate() {
   throw SampleTimeError(buf);
 }
 
-bool PdrCore::navigate(const ImuSample& sample, double dt) {
+bool PdrCore::navigate(const ImuSample& sample, double dt, bool bridged) {
   const std::size_t slot = pushed_ % window_;
-  ring_[slot] = Pending{sample, dt};
+  ring_[slot] = Pending{sample, dt, bridged};
   ring_gyro_[slot] = ring_gyro_[slot + window_] = sample.gyro - gyro_bias_;
   ring_accel_[slot] = ring_accel_[slot + window_] = sample.accel - accel_bias_;
   ++pushed_;
@@ -133,7 +210,7 @@ bool PdrCore::navigate(const ImuSample& sample, double dt) {
   const std::size_t first = pushed_ % window_;  // oldest sample of the window
   decision_ = detector_->decide(detector_->statistic(&ring_gyro_[first], &ring_accel_[first], 1));
   if (decision_.still && !in_stance_) {
-    decision_.still = velocity_consistent_with_rest() || velocity_gate_yields(sample.t);
+    decision_.still = velocity_consistent_with_rest() || bridge_landing() || velocity_gate_yields(sample.t);
     if (decision_.still) note_landing();
   }
 
@@ -147,6 +224,9 @@ bool PdrCore::navigate(const ImuSample& sample, double dt) {
 
 bool PdrCore::finish() {
   if (!aligned_ || pushed_ == 0) return false;
+  // A bridged gap just before the end: its footfalls but the last are not reported.
+  if (gap_open_) close_gap();
+  while (!backlog_.empty()) drain();
   // The newest window/2 samples never became a window centre: decide them with the last
   // decision, which is the best causal estimate there is.
   bool closed = false;
@@ -180,6 +260,16 @@ bool PdrCore::velocity_gate_yields(double t) {
   filter_.add_velocity_variance(v2);
   gate_landing_var_ = std::max(gate_landing_var_, v2);
   gate_yield_pending_ = true;
+  return true;
+}
+
+bool PdrCore::bridge_landing() {
+  // The first landing after a bridged gap: the swing was partly the last stride's, so the
+  // INS's velocity is a guess of that size. Take it as velocity, as velocity_gate_yields does,
+  // for this one stance only.
+  if (!bridge_seam_) return false;
+  bridge_seam_ = false;
+  filter_.add_velocity_variance(ins_.state().v.squaredNorm());
   return true;
 }
 
@@ -319,6 +409,8 @@ bool PdrCore::process(const Pending& p, bool still) {
     record(p, false);
     if (in_stance_) closed = close_stance(true);
   }
+  // After any close: a sample that ended a stance belongs to the next stride.
+  if (p.bridged) stride_bridged_ = true;
   return closed;
 }
 
@@ -431,6 +523,11 @@ bool PdrCore::close_stance(bool next_stride) {
   ff.t = stance_t1_;
   ff.stance_start_t = stance_t0_;
   ff.stance_samples = stance_n_;
+  ff.bridged = stride_bridged_;
+  bridge_seam_ = false;
+  if (stride_bridged_) ++stats_.bridged_footfalls;
+  stride_bridged_ = false;
+  bridge_.note_footfall(ff.t);
   ff.position = stance_end_.p;
   ff.velocity = stance_end_.v;
   ff.attitude = stance_end_.q_nb;

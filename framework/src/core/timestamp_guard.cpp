@@ -23,6 +23,7 @@ double TimestampGuard::step(ImuSample& s) {
   }
   const double log_t = s.t;
   last_log_step_ = 0.0;
+  last_was_gap_ = false;
   if (!started_) {
     started_ = true;
     last_t_ = clock_ = s.t;
@@ -82,6 +83,7 @@ double TimestampGuard::step(ImuSample& s) {
   last_log_step_ = raw_dt;
   if (raw_dt > params_.max_gap_s) {
     ++stats_.gaps;
+    last_was_gap_ = true;
     stats_.longest_gap_s = std::max(stats_.longest_gap_s, raw_dt);
     clock_ = s.t;  // resynchronise: the samples of a gap are gone, not late
     return std::min(raw_dt, params_.max_step_s);

@@ -43,6 +43,14 @@ std::vector<std::string> run_warnings(const RunRequest& req, const RunSummary& s
                   static_cast<unsigned long long>(t.time_reversals));
     w.push_back(buf);
   }
+  if (s.pdr.gaps_bridged) {
+    std::snprintf(buf, sizeof buf,
+                  "%llu gaps bridged with the walker's last stride (%.2f s in all; %llu footfalls in bridged strides: "
+                  "their steps are partly a guess)",
+                  static_cast<unsigned long long>(s.pdr.gaps_bridged), s.pdr.bridged_s,
+                  static_cast<unsigned long long>(s.pdr.bridged_footfalls));
+    w.push_back(buf);
+  }
   if (t.clock_jumps) {
     std::snprintf(buf, sizeof buf,
                   "the log's clock jumped back %.3f s at log time %.3f s (t = %.3f s): a new segment, the track "
@@ -154,6 +162,9 @@ std::string run_summary_json(const RunRequest& req, const RunSummary& s) {
       .field("clock_jumps", t.clock_jumps)
       .field("stray_rows", t.stray_rows)
       .field("time_shift_s", t.time_shift_s)
+      .field("gaps_bridged", s.pdr.gaps_bridged)
+      .field("bridged_s", s.pdr.bridged_s)
+      .field("bridged_footfalls", s.pdr.bridged_footfalls)
       .field("index_skips", s.index_skips)
       .field("index_missing", s.index_missing)
       .field("index_wraps", s.index_wraps)

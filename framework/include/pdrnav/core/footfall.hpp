@@ -14,6 +14,9 @@ struct Footfall {
   double t = 0.0;                          // end of the stance, s
   double stance_start_t = 0.0;             // first still sample of the stance, s
   std::uint32_t stance_samples = 0;
+  // The stride up to this footfall crossed a gap in the samples, bridged with the walker's
+  // last stride (gap_bridge.hpp): its step and heading are partly a guess.
+  bool bridged = false;
 
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // ENU from the start point, m
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // after the ZUPT, m/s

@@ -6,6 +6,7 @@
 //   sample -> TimestampGuard -> InitialAlignment (once) -> window -> ZeroVelocityDetector
 //          -> Strapdown + ErrorStateFilter propagate -> ZUPT/ZARU while still -> Footfall
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <span>
@@ -13,6 +14,7 @@
 
 #include "pdrnav/core/error_state_filter.hpp"
 #include "pdrnav/core/footfall.hpp"
+#include "pdrnav/core/gap_bridge.hpp"
 #include "pdrnav/core/imu_sample.hpp"
 #include "pdrnav/core/initial_alignment.hpp"
 #include "pdrnav/core/navigated_sample.hpp"
@@ -33,6 +35,11 @@ struct PdrStats {
   std::uint64_t slow_motions = 0;       // stances ended because the foot moved slowly (not still)
   std::uint64_t gate_yields = 0;        // stances taken against the velocity gate: the INS had lost its velocity
   std::uint64_t alignment_restarts = 0;
+  // Gaps in the samples bridged with the walker's last stride (gap_bridge.hpp), how long they
+  // were in all, and the footfalls whose stride holds bridged samples (Footfall::bridged).
+  std::uint64_t gaps_bridged = 0;
+  double bridged_s = 0.0;
+  std::uint64_t bridged_footfalls = 0;
   double aligned_at_t = 0.0;
   bool aligned_in_motion = false;       // on a walking stance (the log starts in motion), not in a rest
   double distance_m = 0.0;              // horizontal path length between footfalls
@@ -87,12 +94,17 @@ class PdrCore {
   struct Pending {
     ImuSample s;
     double dt = 0.0;
+    bool bridged = false;  // made by the GapBridge, not measured
   };
   void start(const AlignmentResult& a);
   // Throws SampleTimeError once the log's first intervals show a rate below timing.min_rate_hz.
   void check_rate();
   // One sample after the alignment: detector window, then the window's centre is navigated.
-  bool navigate(const ImuSample& sample, double dt);
+  bool navigate(const ImuSample& sample, double dt, bool bridged = false);
+  // The samples after a gap are in: queues the bridge's samples and them (gap_bridge.hpp).
+  void close_gap();
+  // Navigates the queue until a sample closes a footfall (one footfall per push()).
+  bool drain();
   bool process(const Pending& p, bool still);
   void inflate_for_clipping(const Pending& p);
   // True when an accelerometer axis is at its range limit (FilterParameters::accel_saturation_mps2).
@@ -100,6 +112,7 @@ class PdrCore {
   void inflate_for_accel_clipping(const Pending& p, bool clipped);
   bool velocity_consistent_with_rest() const;
   bool velocity_gate_yields(double t);
+  bool bridge_landing();
   void note_landing();
   // standing: the correction was made while the walker stood (counted as a rest correction).
   void apply(const ErrorStateFilter::Vector& dx, bool standing = false);
@@ -116,6 +129,14 @@ class PdrCore {
 
   PdrParameters params_;
   TimestampGuard clock_;
+  GapBridge bridge_;
+  std::deque<Pending> backlog_;      // bridged samples and the real one after them, to navigate
+  bool gap_open_ = false;            // a gap ended: collecting the samples after it
+  std::vector<Pending> after_gap_;   // ... those samples
+  std::vector<ImuSample> filled_, after_samples_;  // scratch for the bridge
+  bool stride_bridged_ = false;      // the open stride holds bridged samples
+  bool seam_ahead_ = false;          // the backlog holds bridged samples, real ones after them
+  bool bridge_seam_ = false;         // real samples follow bridged ones, no footfall since
   InitialAlignment alignment_;
   bool aligned_ = false;
   bool rate_checked_ = false;

@@ -24,6 +24,15 @@ struct TimingParameters {
   // Below this rate a stance (0.1-0.2 s at a brisk walk) holds too few samples for the
   // detector's window and the stance update: the track would be silently wrong.
   double min_rate_hz = 40.0;
+  // A gap in the samples is bridged with the walker's last stride (gap_bridge.hpp) up to this
+  // long (0: never), and while walking up to one stride period: beyond a stride what the
+  // walker did differently (a turn, a change of pace, a stop) outweighs what the template
+  // repeats (docs/accuracy.md, "Gaps in the samples"). 1.5 s is a slow walker's stride.
+  double max_bridge_s = 1.5;
+  // The bridged stride repeats the last one's turn; a walker may turn otherwise: the heading
+  // variance grows by (this x the gap)^2. A stride's heading scatters by ~2 deg, a corner
+  // turns 90 deg in 1-2 s: 5 deg per second of gap is a walker who keeps roughly on.
+  double bridge_heading_sigma_rad_s = 5.0 * std::numbers::pi / 180.0;
 };
 
 struct DetectorParameters {

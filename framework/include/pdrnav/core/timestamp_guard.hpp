@@ -62,6 +62,8 @@ class TimestampGuard {
   // The log's own interval before the last accepted sample (before any gap clamping; 0 for
   // the first sample and after a clock jump).
   double last_log_step() const { return last_log_step_; }
+  // The last accepted sample came after a gap (a forward step longer than max_gap_s).
+  bool last_step_was_gap() const { return last_was_gap_; }
   const TimingStats& stats() const { return stats_; }
 
  private:
@@ -76,6 +78,7 @@ class TimestampGuard {
   double nominal_dt_ = 0.0; // 0 until known: steps are then the raw dt
   double shift_ = 0.0;      // navigation time - log time
   double last_log_step_ = 0.0;
+  bool last_was_gap_ = false;
   // Before the latest jump, for a stray row: the shift and the log time the old clock was at.
   double shift_before_jump_ = 0.0;
   double log_t_before_jump_ = 0.0;
