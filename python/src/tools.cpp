@@ -107,8 +107,10 @@ py::array_t<T> owned(std::unique_ptr<std::vector<T>> v, std::vector<py::ssize_t>
 }
 
 py::dict simulate(const py::object& scenario, std::optional<std::uint64_t> seed, std::optional<double> rate_hz,
-                  bool ideal, const py::object& igrf_coeffs, const std::optional<std::string>& sampling) {
+                  bool ideal, const py::object& igrf_coeffs, const std::optional<std::string>& sampling,
+                  std::optional<double> dropouts_per_minute) {
   sim::SimulationOptions o;
+  o.dropouts_per_minute = dropouts_per_minute;
   o.seed = seed;
   o.rate_hz = rate_hz;
   o.ideal = ideal;
@@ -131,14 +133,16 @@ py::dict simulate(const py::object& scenario, std::optional<std::uint64_t> seed,
     sim::SimSample s;
     while (simulator.next(s)) {
       const ImuSample& m = s.measured;
-      samples->insert(samples->end(), {m.t, m.gyro.x(), m.gyro.y(), m.gyro.z(), m.accel.x(), m.accel.y(), m.accel.z(),
-                                       m.mag.x(), m.mag.y(), m.mag.z()});
+      if (!s.dropped)  // lost on the way (imu.dropouts): the truth keeps it
+        samples->insert(samples->end(), {m.t, m.gyro.x(), m.gyro.y(), m.gyro.z(), m.accel.x(), m.accel.y(),
+                                         m.accel.z(), m.mag.x(), m.mag.y(), m.mag.z()});
       truth->insert(truth->end(), {m.t, s.truth.p.x(), s.truth.p.y(), s.truth.p.z(), s.heading_deg, s.truth.stance ? 1.0 : 0.0});
       context->push_back(s.truth.context);
     }
   }
   const auto rows = static_cast<py::ssize_t>(context->size());
-  const py::array_t<double> samples_a = owned(std::move(samples), {rows, 10});
+  const auto sample_rows = static_cast<py::ssize_t>(samples->size() / 10);
+  const py::array_t<double> samples_a = owned(std::move(samples), {sample_rows, 10});
   const py::array_t<double> truth_a = owned(std::move(truth), {rows, 6});
   const py::array_t<std::int32_t> context_a = owned(std::move(context), {rows});
 
@@ -179,6 +183,7 @@ py::dict simulate(const py::object& scenario, std::optional<std::uint64_t> seed,
   sum.footfalls = steps.size();
   sum.samples = simulator.sample_count();
   sum.duration_s = static_cast<double>(sum.samples - 1) / simulator.rate_hz();
+  sum.dropped_samples = sum.samples - static_cast<std::uint64_t>(sample_rows);
   py::dict footfalls;
   footfalls["t"] = ft;
   footfalls["x"] = fx;
@@ -238,12 +243,14 @@ gcp_file: *_GCP.csv; stride_times: default the matching *_strideIndex_timestamp_
 Returns the dict `pdrnav evaluate --gcp --json` prints (mean_m, max_m, final_m, mean_pct,
 max_pct, final_pct of the GCP distance, ...) plus per_stride, a dict of arrays.)doc");
   m.def("simulate", &simulate, "scenario"_a, "seed"_a = py::none(), py::kw_only(), "rate_hz"_a = py::none(),
-        "ideal"_a = false, "igrf_coeffs"_a = py::none(), "sampling"_a = py::none(),
+        "ideal"_a = false, "igrf_coeffs"_a = py::none(), "sampling"_a = py::none(), "dropouts_per_minute"_a = py::none(),
         R"doc(Simulate a walk, in memory (what `pdrnav simulate` writes to files).
 
 Returns a dict: samples, N x 10 [t, gyro xyz rad/s, accel xyz m/s^2, mag xyz uT] (the
 measured sensor; Core.push takes it); truth, per sample (t, x, y, z, heading_deg, stance,
-context); footfalls, per footstep (t, x, y, z, heading_deg, context); meta, meta.json.)doc");
+context); footfalls, per footstep (t, x, y, z, heading_deg, context); meta, meta.json.
+dropouts_per_minute (as --dropouts): gaps in samples, as a radio link loses them; truth keeps
+every sample.)doc");
   m.def("igrf", &igrf, "lat"_a, "lon"_a, "alt_m"_a, "date"_a, "coeffs"_a = py::none(),
         R"doc(IGRF-14 main field at a WGS84 point: lat, lon (deg), alt_m (above the ellipsoid),
 date "YYYY-MM-DD" or a decimal year. Returns north_nT, east_nT, down_nT, horizontal_nT,

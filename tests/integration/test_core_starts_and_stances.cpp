@@ -220,6 +220,27 @@ TEST_F(CoreStarts, GapsInTheSamplesAreBridgedWithTheLastStride) {
   EXPECT_NE(json_long.find("1 gaps (longest 10"), std::string::npos) << json_long;
 }
 
+// The simulator's lossy link (imu.dropouts): 6 gaps a minute of 0.2 s mean, up to 1 s, on the
+// 5-minute `short` walk, scored against the truth of every sample.
+TEST_F(CoreStarts, SimulatedDropoutsAreBridged) {
+  const std::string out = (dir_ / "lossy").string();
+  cli("simulate --scenario '" + kConfig + "/scenarios/short.yaml' --output '" + out + "' --seed 1 --dropouts 6 --json");
+  const std::string never = write("never.yaml", "version: 1\npdr:\n  timing:\n    max_bridge_s: 0\n");
+  const std::string json = run(out + "/imu.csv", out + "/bridged.csv");
+  run(out + "/imu.csv", out + "/unbridged.csv", "", never);
+  const std::string bridged = cli("evaluate --truth '" + out + "' '" + out + "/bridged.csv' --align 5 --json");
+  const std::string unbridged = cli("evaluate --truth '" + out + "' '" + out + "/unbridged.csv' --align 5 --json");
+  std::printf("[ figures  ] short, 6 dropouts a minute: %.0f gaps, %.0f bridged; mean %.2f %% max %.2f %% (%.0f missed), "
+              "in one step %.2f %% / %.2f %% (%.0f missed)\n",
+              json_number(json, "gaps"), json_number(json, "gaps_bridged"), json_number(bridged, "mean_pct"),
+              json_number(bridged, "max_pct"), json_number(bridged, "missed"), json_number(unbridged, "mean_pct"),
+              json_number(unbridged, "max_pct"), json_number(unbridged, "missed"));
+  EXPECT_GE(json_number(json, "gaps_bridged"), 15.0);
+  EXPECT_LE(json_number(bridged, "missed"), 1.0);
+  EXPECT_LT(json_number(bridged, "mean_pct"), 1.2);  // 0.76 % without dropouts
+  EXPECT_GT(json_number(unbridged, "mean_pct"), 2.0 * json_number(bridged, "mean_pct"));
+}
+
 // A log in which the sensor is never still (here: only the swing of one stride, repeated) is a
 // failed run with a one-line reason, not an empty success.
 TEST_F(CoreStarts, NoStanceAtAllIsAnError) {

@@ -113,3 +113,23 @@ def test_simulate_sampling_as_cli(tmp_path):
     assert np.abs(point["samples"][:, 4:7] - sim["samples"][:, 4:7]).max() > 5.0
     with pytest.raises(ValueError, match="sampling"):
         pdrnav.simulate(scenario, 2, sampling="sometimes")
+
+
+def test_simulate_dropouts_as_cli(tmp_path):
+    scenario = CONFIG / "scenarios" / "short.yaml"
+    cli("simulate", "--scenario", scenario, "--output", tmp_path, "--seed", 3, "--dropouts", 6, "--no-progress")
+    sim = pdrnav.simulate(scenario, 3, dropouts_per_minute=6)
+    imu = np.loadtxt(tmp_path / "imu.csv", delimiter=",", skiprows=1)
+    np.testing.assert_allclose(sim["samples"][:, 1:], imu[:, 1:], rtol=1e-8, atol=1e-12)
+    gaps = sim["meta"]["imu"]["dropouts"]["intervals"]
+    assert len(gaps) > 10
+    # The truth keeps every sample; the samples lack the dropouts' ones.
+    assert len(sim["truth"]["t"]) == len(sim["samples"]) + sim["meta"]["imu"]["dropouts"]["samples"]
+    t = sim["samples"][:, 0]
+    for t0, t1 in gaps:
+        assert not np.any((t >= t0 + 1e-9) & (t < t1 - 1e-9))
+    # And the core bridges them.
+    core = pdrnav.Core(CONFIG / "pdr-only.yaml")
+    core.push(sim["samples"])
+    core.finish()
+    assert core.summary()["timing"]["gaps_bridged"] >= 10

@@ -249,6 +249,45 @@ TEST(SimSensors, AverageSamplingIsTheMeanOverTheInterval) {
   }
 }
 
+// Dropouts lose samples on the way to the logger: the samples kept are those of the same seed
+// without dropouts (their own random stream), the truth keeps every sample, and the gaps come
+// at the configured rate and lengths.
+TEST(SimSensors, DropoutsLoseSamplesAndLeaveTheOtherDrawsAlone) {
+  const std::string walk = "gait: {start_still_s: 2, end_still_s: 1}\nsegments: [{type: straight, length_m: 300}]\n";
+  auto run = [&](const std::string& imu) {
+    WalkSimulator sim(Scenario::parse(imu + walk, "walk.yaml"));
+    std::vector<SimSample> out;
+    SimSample x;
+    while (sim.next(x)) out.push_back(x);
+    return std::make_pair(out, sim.dropouts());
+  };
+  const auto [plain, none] = run("");
+  const auto [lossy, gaps] = run("imu: {dropouts: {per_minute: 20, mean_s: 0.2, max_s: 0.5}}\n");
+  ASSERT_EQ(plain.size(), lossy.size());
+  EXPECT_TRUE(none.empty());
+  std::size_t dropped = 0;
+  for (std::size_t i = 0; i < plain.size(); ++i) {
+    EXPECT_EQ(plain[i].measured.gyro, lossy[i].measured.gyro) << i;
+    EXPECT_EQ(plain[i].truth.p, lossy[i].truth.p) << i;
+    dropped += lossy[i].dropped;
+  }
+  const double minutes = static_cast<double>(plain.size()) / 200.0 / 60.0;
+  std::printf("[ figures  ] %.1f min: %zu dropouts, %zu samples dropped\n", minutes, gaps.size(), dropped);
+  EXPECT_NEAR(static_cast<double>(gaps.size()) / minutes, 20.0, 10.0);
+  for (const Dropout& g : gaps) {
+    EXPECT_LE(g.t_end - g.t_start, 0.5 + 1e-12);
+    EXPECT_GE(g.t_end - g.t_start, 1.0 / 200.0 - 1e-12);
+  }
+  // About per_minute x mean length of the time (less: lengths are capped at max_s).
+  EXPECT_NEAR(static_cast<double>(dropped) / static_cast<double>(plain.size()), 20.0 * 0.2 / 60.0, 0.03);
+  try {
+    Scenario::parse("imu: {dropouts: {per_minute: -1}}\n" + walk, "bad.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:1: imu.dropouts.per_minute"), std::string::npos) << e.what();
+  }
+}
+
 namespace {
 
 // footfalls.csv of a 40 m straight walk, ideal sensors, with `anomalies` (YAML) added, read

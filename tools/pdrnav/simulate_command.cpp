@@ -19,7 +19,7 @@ namespace {
 struct SimulateOptions {
   std::string scenario, output, igrf, sampling;
   std::uint64_t seed = 0;
-  double rate = 0.0;
+  double rate = 0.0, dropouts = 0.0;
   bool json = false, ideal = false, no_progress = false;
 };
 }  // namespace
@@ -37,11 +37,16 @@ void add_simulate_command(CLI::App& app) {
                   "point: rate and specific force at each sample's instant (no anti-alias filter); average: their "
                   "mean over the sample interval, as an oversampling sensor outputs (default: the scenario's imu.sampling, point)")
       ->check(CLI::IsMember({"point", "average"}));
+  auto* dropouts = cmd->add_option("--dropouts", opt->dropouts,
+                                   "Gaps per minute in imu.csv, as a radio link loses samples (lengths from the "
+                                   "scenario's imu.dropouts: mean 0.2 s, at most 1 s; default: the scenario's, 0)")
+                       ->check(finite_number())
+                       ->check(CLI::Range(0.0, 600.0));
   cmd->add_flag("--ideal", opt->ideal, "Switch every sensor error off (the exact IMU and field)");
   cmd->add_option("--igrf-coeffs", opt->igrf, "IGRF coefficient table (default: the shipped one)");
   cmd->add_flag("--json", opt->json, "Print one JSON object instead of a summary line");
   cmd->add_flag("--no-progress", opt->no_progress, "Never draw the progress bar");
-  cmd->callback([opt, seed, rate]() {
+  cmd->callback([opt, seed, rate, dropouts]() {
     OutputGuard guard;
     guard.input("--scenario", opt->scenario).input("--igrf-coeffs", opt->igrf);
     for (const char* f : {"imu.csv", "truth.csv", "footfalls.csv", "meta.json"})
@@ -51,6 +56,7 @@ void add_simulate_command(CLI::App& app) {
     if (seed->count()) o.seed = opt->seed;
     if (rate->count()) o.rate_hz = opt->rate;
     o.ideal = opt->ideal;
+    if (dropouts->count()) o.dropouts_per_minute = opt->dropouts;
     if (!opt->sampling.empty()) o.sampling = sim::imu_sampling_from_name(opt->sampling);  // checked by IsMember
     o.igrf_coefficients = opt->igrf;
     sim::WalkSimulator simulator(sim::Scenario::load(opt->scenario), o);
@@ -65,7 +71,7 @@ void add_simulate_command(CLI::App& app) {
       geo::write_site_json(w, &simulator.scenario().site);
       w.field("seed", simulator.seed()).field("rate_hz", simulator.rate_hz()).field("samples", sum.samples);
       w.field("footfalls", sum.footfalls).field("duration_s", sum.duration_s).field("distance_m", sum.distance_m);
-      w.field("climb_m", sum.climb_m).field("wall_s", sum.wall_s).end_object();
+      w.field("climb_m", sum.climb_m).field("dropped_samples", sum.dropped_samples).field("wall_s", sum.wall_s).end_object();
       std::cout << w.str() << "\n" << std::flush;
     } else {
       std::printf("wrote %s: %llu samples (%.1f min at %g Hz), %llu footfalls, %.1f m, climb %.1f m, %.2f s\n",

@@ -338,6 +338,13 @@ Scenario from_root(const ConfigNode& root) {
     const auto s = imu_sampling_from_name(sampling);
     if (!s) imu->fail("sampling", "expected point or average, got '" + sampling + "'");
     sc.imu.sampling = *s;
+    if (auto d = imu->find_child("dropouts")) {
+      auto& dr = sc.imu.dropouts;
+      dr.per_minute = d->number("per_minute", dr.per_minute, 0.0, 600.0);
+      dr.mean_s = d->number("mean_s", dr.mean_s, 1e-3, 60.0);
+      dr.max_s = d->number("max_s", dr.max_s, 1e-3, 600.0);
+      d->reject_unknown_keys();
+    }
     if (auto g = imu->find_child("gyro")) parse_triad(*g, sc.imu.gyro, true);
     if (auto a = imu->find_child("accel")) parse_triad(*a, sc.imu.accel, false);
     imu->reject_unknown_keys();

@@ -112,6 +112,13 @@ std::string SimulationWriter::meta_json(const WalkSimulator& sim, const Simulati
   w.field("total_uT", f.total_nT / 1000.0).end_object();
   w.key("imu").begin_object().field("errors", sim.imu_errors().enabled());
   w.field("sampling", imu_sampling_name(sim.scenario().imu.sampling));
+  // Only when on, so the meta.json of scenarios without them keeps its bytes.
+  if (const auto& d = sim.scenario().imu.dropouts; d.per_minute > 0) {
+    w.key("dropouts").begin_object().field("per_minute", d.per_minute).field("mean_s", d.mean_s).field("max_s", d.max_s);
+    w.field("samples", sum.dropped_samples).key("intervals").begin_array();
+    for (const Dropout& g : sim.dropouts()) w.begin_array().value(g.t_start).value(g.t_end).end_array();
+    w.end_array().end_object();
+  }
   triad(w, "gyro", sim.imu_errors().gyro(), true);
   triad(w, "accel", sim.imu_errors().accel(), false);
   w.end_object();
@@ -192,7 +199,10 @@ SimulationSummary SimulationWriter::run(WalkSimulator& sim, const std::string& d
   SimSample s;
   const double n = static_cast<double>(sim.sample_count());
   while (sim.next(s)) {
-    imu.write(s.measured);
+    if (s.dropped)
+      ++sum.dropped_samples;
+    else
+      imu.write(s.measured);
     std::fprintf(truth.get(), "%.6f,%.6f,%.6f,%.6f,%.4f,%d,%s\n", s.measured.t, s.truth.p.x(), s.truth.p.y(),
                  s.truth.p.z(), s.heading_deg, s.truth.stance ? 1 : 0, context_name(s.truth.context));
     if (progress && (sim.samples_done() & 4095) == 0) progress(static_cast<double>(sim.samples_done()) / n);

@@ -18,6 +18,11 @@ Scenario with_options(Scenario sc, const SimulationOptions& o) {
   if (!(sc.rate_hz >= 60.0 && sc.rate_hz <= 1000.0))
     throw ConfigError("rate " + std::to_string(sc.rate_hz) + " Hz out of range: must be 60 to 1000");
   if (o.sampling) sc.imu.sampling = *o.sampling;
+  if (o.dropouts_per_minute) {
+    if (!(*o.dropouts_per_minute >= 0.0 && *o.dropouts_per_minute <= 600.0))
+      throw ConfigError("dropouts per minute out of range: must be 0 to 600");
+    sc.imu.dropouts.per_minute = *o.dropouts_per_minute;
+  }
   if (o.ideal) {
     sc.imu.enabled = false;
     sc.magnetometer.enabled = false;
@@ -41,8 +46,19 @@ WalkSimulator::WalkSimulator(Scenario scenario, const SimulationOptions& o)
       trajectory_(FootstepPlanner::plan(scenario_), scenario_.gait),
       environment_(scenario_, trajectory_.footsteps(), site_field(scenario_, o)),
       imu_(scenario_.imu, rate_, seed_),
-      mag_(scenario_.magnetometer, seed_) {
+      mag_(scenario_.magnetometer, seed_),
+      dropout_random_(seed_ ^ 0xd1b54a32d192ed03ULL) {
   count_ = static_cast<std::uint64_t>(std::floor(trajectory_.duration() * rate_)) + 1;
+  next_dropout(0.0);
+}
+
+void WalkSimulator::next_dropout(double after_t) {
+  const DropoutParameters& d = scenario_.imu.dropouts;
+  if (d.per_minute <= 0) return;
+  // Exponential waiting time and length (inverse CDF of uniforms in (0, 1]).
+  const double wait = -std::log(1.0 - dropout_random_.uniform()) * 60.0 / d.per_minute;
+  const double length = std::clamp(-std::log(1.0 - dropout_random_.uniform()) * d.mean_s, 1.0 / rate_, d.max_s);
+  next_drop_ = Dropout{after_t + wait, after_t + wait + length};
 }
 
 bool WalkSimulator::next(SimSample& s) {
@@ -75,6 +91,15 @@ bool WalkSimulator::next(SimSample& s) {
   h = std::fmod(h, 360.0);
   if (h < 0) h += 360.0;
   s.heading_deg = h >= 360.0 ? 0.0 : h;
+  s.dropped = false;
+  if (next_drop_.t_end > 0 && t >= next_drop_.t_start) {
+    if (t < next_drop_.t_end) {
+      s.dropped = true;
+      if (dropouts_.empty() || dropouts_.back().t_start != next_drop_.t_start) dropouts_.push_back(next_drop_);
+    } else {
+      next_dropout(t);
+    }
+  }
   return true;
 }
 

@@ -93,9 +93,19 @@ enum class ImuSampling { point, average };
 const char* imu_sampling_name(ImuSampling s);
 std::optional<ImuSampling> imu_sampling_from_name(std::string_view name);  // "point" | "average"
 
+// Samples lost on the way to the logger (a radio link's dropouts): gaps in imu.csv, starting
+// as a Poisson process with exponentially distributed lengths. The truth keeps every sample.
+// Not a sensor error: --ideal leaves it on. Off by default.
+struct DropoutParameters {
+  double per_minute = 0.0;  // mean number of gaps per minute (0: none)
+  double mean_s = 0.2;      // their mean length
+  double max_s = 1.0;       // the longest
+};
+
 struct ImuErrorParameters {
   bool enabled = true;
   ImuSampling sampling = ImuSampling::point;
+  DropoutParameters dropouts;
   TriadErrors gyro;
   TriadErrors accel;
   ImuErrorParameters();  // the Memsense nIMU defaults (docs/simulator.md)

@@ -23,6 +23,7 @@ struct SimulationSummary {
   double duration_s = 0.0;
   double distance_m = 0.0;  // horizontal, between footsteps
   double climb_m = 0.0;     // total ascent
+  std::uint64_t dropped_samples = 0;  // not written to imu.csv (imu.dropouts)
   double wall_s = 0.0;
 };
 
