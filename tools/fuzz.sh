@@ -49,6 +49,7 @@ sim_truth            8192  truth_csv.dict
 plugin_output         800  -
 live_messages       20573  live_messages.dict
 console_command      2048  console_command.dict
+pdr_core             2048  -
 EOF
 }
 

@@ -14,6 +14,7 @@ foreach(source IN LISTS harnesses)
   target_link_libraries(${name} PRIVATE pdrnav::framework)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(${name} PRIVATE PDRNAV_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
   # Into build-fuzz/bin/fuzz/, apart from the CLI.
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin/fuzz)
   add_dependencies(pdrnav_fuzzers ${name})

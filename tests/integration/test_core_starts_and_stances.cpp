@@ -241,6 +241,29 @@ TEST_F(CoreStarts, SimulatedDropoutsAreBridged) {
   EXPECT_GT(json_number(unbridged, "mean_pct"), 2.0 * json_number(bridged, "mean_pct"));
 }
 
+// Dropouts where a bridge can go wrong, 6 a minute on seed 1 (PDR-only, mean %): after the
+// 180-deg turns of `building-wings` (repeating the turning stride turned the track again:
+// 7.4 %), and in the rests of `tunnel-bend` (one sample held, and learnt by the rest update as
+// a bias: 10.1 %). Both better than integrating the gaps in one step.
+TEST_F(CoreStarts, DropoutsAfterCornersAndInRestsAreBridged) {
+  const std::string never = write("never.yaml", "version: 1\npdr:\n  timing:\n    max_bridge_s: 0\n");
+  for (const char* scenario : {"building-wings", "tunnel-bend"}) {
+    const std::string out = (dir_ / scenario).string();
+    cli("simulate --scenario '" + kConfig + "/scenarios/" + scenario + ".yaml' --output '" + out +
+        "' --seed 1 --dropouts 6 --json");
+    run(out + "/imu.csv", out + "/bridged.csv");
+    run(out + "/imu.csv", out + "/unbridged.csv", "", never);
+    const std::string bridged = cli("evaluate --truth '" + out + "' '" + out + "/bridged.csv' --align 5 --json");
+    const std::string unbridged = cli("evaluate --truth '" + out + "' '" + out + "/unbridged.csv' --align 5 --json");
+    std::printf("[ figures  ] %s, 6 dropouts a minute: bridged mean %.2f %% max %.2f %%, in one step %.2f %% / %.2f %%\n",
+                scenario, json_number(bridged, "mean_pct"), json_number(bridged, "max_pct"),
+                json_number(unbridged, "mean_pct"), json_number(unbridged, "max_pct"));
+    EXPECT_LT(json_number(bridged, "mean_pct"), 2.0) << scenario;
+    EXPECT_LT(json_number(bridged, "mean_pct"), json_number(unbridged, "mean_pct")) << scenario;
+    fs::remove_all(out);
+  }
+}
+
 // A log in which the sensor is never still (here: only the swing of one stride, repeated) is a
 // failed run with a one-line reason, not an empty success.
 TEST_F(CoreStarts, NoStanceAtAllIsAnError) {

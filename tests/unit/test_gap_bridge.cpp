@@ -2,27 +2,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <vector>
 
 #include "pdrnav/core/gap_bridge.hpp"
+#include "synthetic_gait.hpp"
 
 namespace pdrnav {
 namespace {
 
 constexpr double kDt = 0.005;
 
-// A stride of period T: a swing's pitch-rate burst and a heel strike, not a pure sine (so a
-// wrong phase is a large mismatch).
-ImuSample gait(double t, double period) {
-  const double ph = std::fmod(t, period) / period;  // [0, 1)
-  ImuSample s;
-  s.t = t;
-  const double swing = ph > 0.4 && ph < 0.9 ? std::sin(std::numbers::pi * (ph - 0.4) / 0.5) : 0.0;
-  s.gyro = Eigen::Vector3d(0.3 * swing, -6.0 * swing * std::cos(2 * std::numbers::pi * ph), 0.5 * swing * swing);
-  s.accel = Eigen::Vector3d(8.0 * swing, 0.5 * swing, 9.8 + 20.0 * std::exp(-std::pow((ph - 0.92) / 0.01, 2)));
-  return s;
-}
+ImuSample gait(double t, double period) { return testing::synthetic_gait(t, period); }
 
 struct Walk {
   GapBridge bridge;
@@ -110,13 +100,28 @@ TEST(GapBridge, WhatItDoesNotBridge) {
   // Walking with no stride period yet (no footfalls): nothing to repeat.
   GapBridge fresh;
   fresh.reset(kDt, 5.0);
-  ImuSample last;
-  for (double t = 0.0; t < 3.0; t += kDt) fresh.remember(last = gait(t, 1.1));
+  for (double t = 0.0; t < 3.0; t += kDt) fresh.remember(gait(t, 1.1));
   EXPECT_EQ(fresh.stride_period(), 0.0);
   EXPECT_FALSE(fresh.fill(after(3.3, 1.1, 21), false, filled));
-  // A foot that stood: held still.
-  ASSERT_TRUE(fresh.fill(after(3.3, 1.1, 21), true, filled));
-  for (const ImuSample& s : filled) EXPECT_EQ(s.gyro, last.gyro);
+
+  // A foot that stands is held at the mean of its last samples, not at the last one (whose
+  // noise, repeated, would integrate into a turn).
+  GapBridge standing;
+  standing.reset(kDt, 5.0);
+  int k = 0;
+  for (double t = 0.0; t < 3.0; t += kDt, ++k) {
+    ImuSample s;
+    s.t = t;
+    s.gyro.z() = k % 2 ? 0.02 : -0.02;
+    s.accel.z() = 9.8;
+    standing.remember(s);
+  }
+  ASSERT_TRUE(standing.fill(after(3.3, 1.1, 21), true, filled));
+  ASSERT_FALSE(filled.empty());
+  for (const ImuSample& s : filled) {
+    EXPECT_LT(std::abs(s.gyro.z()), 0.002);
+    EXPECT_NEAR(s.accel.z(), 9.8, 1e-9);
+  }
 
   // A walker who stopped 5 s ago has no stride period any more.
   Walk stopped;

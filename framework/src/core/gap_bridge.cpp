@@ -1,8 +1,10 @@
 #include "pdrnav/core/gap_bridge.hpp"
 
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
 
 namespace pdrnav {
 
@@ -18,8 +20,9 @@ double mismatch(const ImuSample& a, const ImuSample& b) {
 void GapBridge::reset(double nominal_dt, double max_bridge_s) {
   dt_ = nominal_dt;
   max_bridge_s_ = max_bridge_s;
-  // The longest cycle searched, the half period compared before it, and a margin.
-  const double span = (1.5 + kPeriodSearch) * kMaxPeriodS + 0.1;
+  // The candidate cycles at the longest period searched, the half period compared before
+  // them, and a margin.
+  const double span = (kCandidateCycles + 0.5) * (1.0 + kPeriodSearch) * kMaxPeriodS + 0.1;
   // Capped, so a log at tens of kHz (or a clock that says so) cannot claim memory: a ring
   // too short for a period does not bridge.
   ring_.assign(dt_ > 0 ? std::min<std::size_t>(static_cast<std::size_t>(std::ceil(span / dt_)) + 4, kMaxRing) : 0,
@@ -87,6 +90,26 @@ ImuSample GapBridge::cycle(double t0, double p, double psi) const {
   return at(t0 - p + phase);
 }
 
+double GapBridge::cycle_turn(double t_end, double p) const {
+  // The rate about the cycle's mean specific force (the vertical of the foot's mean
+  // attitude, the stance's), integrated: the turn the stride made. The swing's pitch and
+  // roll, about nearly horizontal axes, add little; a cycle that starts a few samples off
+  // its phase is not taken for a turn, as its net rotation would be.
+  Eigen::Vector3d f = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < size_; ++i)
+    if (ring(i).t > t_end - p && ring(i).t <= t_end) f += ring(i).accel;
+  if (f.squaredNorm() == 0.0) return 0.0;
+  const Eigen::Vector3d up = f.normalized();
+  double turn = 0.0;
+  for (std::size_t i = 1; i < size_; ++i) {
+    const ImuSample& a = ring(i - 1);
+    const ImuSample& b = ring(i);
+    if (b.t <= t_end - p || b.t > t_end) continue;
+    turn += 0.5 * (a.gyro + b.gyro).dot(up) * (b.t - a.t);
+  }
+  return turn;
+}
+
 double GapBridge::best_cycle(double period) const {
   // Compared over the last half period before the gap: it holds a swing or a stance's end,
   // not only a stance, where every shift fits. Searched outward from the period, so among
@@ -126,10 +149,29 @@ bool GapBridge::fill(const std::vector<ImuSample>& after, bool foot_still, std::
   if (period <= 0 && !foot_still) return false;
   if (period > 0 && t0 - 1.5 * period < ring(0).t) return false;  // too little kept to compare
 
-  double p = 0.0, rate = 1.0;
+  double p = 0.0, rate = 1.0, template_end = t0;
   if (period > 0) {
     p = best_cycle(period);
     if (gap > kMaxCycles * p) return false;
+    // Which stride to repeat: the last, unless the last strides turned unlike each other (a
+    // corner, whose turn may straddle two cycles; then the walker mostly goes straight on):
+    // then the one of the last three cycles that turned least. On a circle they agree and
+    // the last is repeated, turn and all.
+    double turns[kCandidateCycles];
+    int n = 0;
+    while (n < kCandidateCycles && t0 - (n + 1) * p - 0.5 * period >= ring(0).t) {
+      turns[n] = cycle_turn(t0 - n * p, p);
+      ++n;
+    }
+    bool alike = true;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) alike &= std::abs(turns[i] - turns[j]) <= kMaxTurnChangeRad;
+    if (!alike) {
+      int least = 0;
+      for (int i = 1; i < n; ++i)
+        if (std::abs(turns[i]) < std::abs(turns[least])) least = i;
+      template_end = t0 - least * p;
+    }
     // The phase at which the samples after the gap fit the cycle best, and the rate that
     // reaches it from phase 0 at t0 (the phase the cycle joins the gap's start at).
     // Searched outward from the phase real time would reach: in a stance every phase of the
@@ -139,7 +181,7 @@ bool GapBridge::fill(const std::vector<ImuSample>& after, bool foot_still, std::
     const auto error = [&](double psi) {
       double e = 0.0;
       for (std::size_t i = 0; i < after.size(); i += every)
-        e += mismatch(after[i], cycle(t0, p, psi + (after[i].t - t1)));
+        e += mismatch(after[i], cycle(template_end, p, psi + (after[i].t - t1)));
       return e;
     };
     double best_psi = psi_real, best_e = error(psi_real);
@@ -154,11 +196,26 @@ bool GapBridge::fill(const std::vector<ImuSample>& after, bool foot_still, std::
     const double shift = best_psi - psi_real;  // within [-p/2, p/2]
     rate = std::clamp((gap + shift) / gap, 1.0 - kMaxStretch, 1.0 + kMaxStretch);
   }
+  // A foot that stands is held at the mean of its last samples: one sample repeated would
+  // integrate its noise coherently (a gyro's 1 deg/s of white noise per sample, 1 deg a second).
+  ImuSample still = last;
+  if (period <= 0) {
+    still.gyro.setZero();
+    still.accel.setZero();
+    std::size_t n = 0;
+    for (std::size_t i = size_; i-- > 0 && ring(i).t > t0 - kHoldMeanS;) {
+      still.gyro += ring(i).gyro;
+      still.accel += ring(i).accel;
+      ++n;
+    }
+    still.gyro /= static_cast<double>(n);
+    still.accel /= static_cast<double>(n);
+  }
   // Samples at t0 + k dt up to half a step before t1: the real sample follows at >= dt / 2.
   const auto n = static_cast<std::size_t>(std::max(0.0, std::floor(gap / dt_ - 0.5)));
   for (std::size_t k = 1; k <= n; ++k) {
     const double t = t0 + static_cast<double>(k) * dt_;
-    ImuSample s = period > 0 ? cycle(t0, p, rate * (t - t0)) : last;
+    ImuSample s = period > 0 ? cycle(template_end, p, rate * (t - t0)) : still;
     s.t = t;
     s.mag.setZero();
     s.has_mag = false;

@@ -395,7 +395,9 @@ bool PdrCore::process(const Pending& p, bool still) {
     const ErrorStateFilter::Vector dx = filter_.rolling_contact_update(ins_.state().v, roll, rolling_height_, sv);
     apply(dx, standing);
     note_stance_update(p, dx);
-    if (f.zaru && rest) {
+    // Not on bridged samples: they are copies of measured ones (gap_bridge.hpp), and a rest
+    // would learn their rate again, as if measured, with the certainty of new data.
+    if (f.zaru && rest && !p.bridged) {
       accumulate_rest_rate(p, gyro, standing);
     } else {
       rest_block_ = RestRateBlock{};

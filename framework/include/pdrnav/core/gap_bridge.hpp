@@ -9,13 +9,15 @@
 //
 // The template is one cycle of the samples before the gap, [t0 - P, t0], with P the shift
 // near the stride period at which the last half period before the gap repeats best (so the
-// cycle joins the gap's start smoothly). Cadence drifts, so the cycle's phase where the samples resume
-// is matched too (against the first samples after the gap), and the cycle is played at the
-// constant rate that lands there: within kMaxStretch of real time.
+// cycle joins the gap's start smoothly). Cadence drifts, so the cycle's phase where the
+// samples resume is matched too (against the first samples after the gap), and the cycle is
+// played at the constant rate that lands there: within kMaxStretch of real time.
 //
-// A foot that stood when the gap began, with no stride period (a walker who stands), is held
-// still. A gap longer than max_bridge_s or (walking) than a stride, or one while walking
-// before the period is known, is not bridged.
+// After a corner a stride from before it is repeated (the walker mostly goes straight on). A
+// foot that stood when the gap began, with no stride period (a walker who stands), is held at
+// the mean of its last samples. A gap longer than max_bridge_s or (walking) than a stride, or
+// one while walking before the period is known, is not bridged. Bridged samples are copies,
+// not measurements: the core's rest update does not learn from them.
 #include <cstddef>
 #include <vector>
 
@@ -42,6 +44,13 @@ class GapBridge {
   // beyond it what the walker did differently outweighs what it repeats (LORD walks: gaps of
   // one stride bridged are better on 7 of 7 walks, of 1.2 strides on 1 of 4; docs/accuracy.md).
   static constexpr double kMaxCycles = 1.0;
+  // Cycles whose turns differ by more than this are a corner's (two straight strides, or two
+  // on a circle, differ by a few degrees): repeating the corner would turn the track as much
+  // again, so the one of the last kCandidateCycles that turned least is repeated.
+  static constexpr double kMaxTurnChangeRad = 15.0 * 3.14159265358979323846 / 180.0;
+  static constexpr int kCandidateCycles = 3;
+  // A standing foot is held at the mean of its samples over this long before the gap.
+  static constexpr double kHoldMeanS = 0.25;
 
   // Bounds on the work and memory of a bridge at any rate: the ring's length, the samples
   // compared (spread evenly over the windows) and the steps of each search (1 ms at a
@@ -70,6 +79,8 @@ class GapBridge {
  private:
   ImuSample at(double t) const;  // linear interpolation in the ring (t within it)
   const ImuSample& ring(std::size_t i) const { return ring_[(head_ + i) % ring_.size()]; }
+  // The turn (rad, about the cycle's mean vertical) of the cycle [t_end - p, t_end].
+  double cycle_turn(double t_end, double p) const;
   // The shift P near period at which the samples before the gap repeat best.
   double best_cycle(double period) const;
   // The sample of the cycle [t0 - p, t0] at phase psi (any real; taken modulo p).
