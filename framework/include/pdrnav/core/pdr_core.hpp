@@ -3,8 +3,9 @@
 // footfall events out. Streaming and causal; the only look-ahead is half the zero-velocity
 // detector's window, by which the navigation solution lags the newest sample.
 //
-//   sample -> TimestampGuard -> InitialAlignment (once) -> window -> ZeroVelocityDetector
-//          -> Strapdown + ErrorStateFilter propagate -> ZUPT/ZARU while still -> Footfall
+//   sample -> TimestampGuard [-> GapBridge after a gap] -> InitialAlignment (once) -> window
+//          -> ZeroVelocityDetector -> Strapdown + ErrorStateFilter propagate
+//          -> ZUPT/ZARU while still -> Footfall
 #include <cstdint>
 #include <deque>
 #include <memory>
