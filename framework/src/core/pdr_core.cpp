@@ -151,20 +151,24 @@ void PdrCore::close_gap() {
     }
     after_gap_.front().dt = after_gap_.front().s.t - prev;
     seam_ahead_ = true;
-    const auto& t = params_.timing;
-    const double sigma = t.bridge_heading_sigma_rad_s * gap;
-    filter_.add_attitude_variance(Eigen::Vector3d::UnitZ(), sigma * sigma);
-    // The tilt: the template's rotation is the last stride's; the lost one differed by its
-    // timing. A quarter of the template's rotation, at most 20 deg, lets the next stance level
-    // the foot from gravity instead of carrying the error into the following swings.
-    double rotation = 0.0;
-    for (const ImuSample& f : filled_) rotation += f.gyro.norm() * clock_.nominal_dt();
-    const double tilt = std::min(0.25 * rotation, 20.0 * std::numbers::pi / 180.0);
-    filter_.add_attitude_variance(Eigen::Vector3d::UnitX(), tilt * tilt);
-    filter_.add_attitude_variance(Eigen::Vector3d::UnitY(), tilt * tilt);
+    inflate_for_bridge(gap);
   }
   for (const Pending& p : after_gap_) backlog_.push_back(p);
   after_gap_.clear();
+}
+
+void PdrCore::inflate_for_bridge(double gap_s) {
+  // The heading: the walker may have turned otherwise than the repeated stride.
+  const double sigma = params_.timing.bridge_heading_sigma_rad_s * gap_s;
+  filter_.add_attitude_variance(Eigen::Vector3d::UnitZ(), sigma * sigma);
+  // The tilt: the template's rotation is the last stride's; the lost one differed by its
+  // timing. A quarter of the template's rotation, at most 20 deg, lets the next stance level
+  // the foot from gravity instead of carrying the error into the following swings.
+  double rotation = 0.0;
+  for (const ImuSample& f : filled_) rotation += f.gyro.norm() * clock_.nominal_dt();
+  const double tilt = std::min(0.25 * rotation, 20.0 * std::numbers::pi / 180.0);
+  filter_.add_attitude_variance(Eigen::Vector3d::UnitX(), tilt * tilt);
+  filter_.add_attitude_variance(Eigen::Vector3d::UnitY(), tilt * tilt);
 }
 
 bool PdrCore::drain() {

@@ -104,6 +104,8 @@ class PdrCore {
   bool navigate(const ImuSample& sample, double dt, bool bridged = false);
   // The samples after a gap are in: queues the bridge's samples and them (gap_bridge.hpp).
   void close_gap();
+  // The attitude variance the bridge's guess of filled_ over gap_s deserves.
+  void inflate_for_bridge(double gap_s);
   // Navigates the queue until a sample closes a footfall (one footfall per push()).
   bool drain();
   bool process(const Pending& p, bool still);
