@@ -133,3 +133,33 @@ def test_simulate_dropouts_as_cli(tmp_path):
     core.push(sim["samples"])
     core.finish()
     assert core.summary()["timing"]["gaps_bridged"] >= 10
+
+
+def test_zupt_baseline_tracks_a_simulated_walk(tmp_path):
+    # tools/zupt-baseline.py, the plain ZUPT INS pdrnav is compared with (docs/accuracy.md):
+    # its track is scored by `pdrnav evaluate` like pdrnav's own, footfall by footfall.
+    import subprocess
+    import sys
+
+    from conftest import REPO
+    sim = tmp_path / "sim"
+    cli("simulate", "--scenario", CONFIG / "scenarios" / "short.yaml", "--output", sim, "--seed", 1,
+        "--rate", 100, "--sampling", "average", "--no-progress")
+    track = tmp_path / "baseline.csv"
+    p = subprocess.run([sys.executable, str(REPO / "tools" / "zupt-baseline.py"), str(sim / "imu.csv"), str(track),
+                        "--threshold", "1e5", "--json"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    import json
+    summary = json.loads(p.stdout)
+    assert summary["footfalls"] > 250
+    score = cli_json("evaluate", track, "--truth", sim, "--align", 5)
+    assert score["missed"] <= 2 and score["extra"] <= 2
+    assert 0.98 < score["stride_ratio"] < 1.02
+    # No bias states: its heading drifts with the gyro's, a few % of distance, not tens.
+    assert score["mean_pct"] < 4.0
+    # A file that is not a canonical IMU CSV is one line naming it, exit non-zero.
+    bad = tmp_path / "bad.csv"
+    bad.write_text("time,a,b\n1,2,3\n")
+    p = subprocess.run([sys.executable, str(REPO / "tools" / "zupt-baseline.py"), str(bad), str(tmp_path / "x.csv")],
+                       capture_output=True, text=True)
+    assert p.returncode != 0 and "bad.csv" in p.stderr and len(p.stderr.strip().splitlines()) == 1

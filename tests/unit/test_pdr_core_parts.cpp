@@ -180,6 +180,36 @@ TEST(PdrCore, ZaruLearnsInRestsNotInStrideStances) {
   EXPECT_EQ(core.stats().footfalls, 2u);
 }
 
+// A rest learns the vertical gyro bias as well as the rest's plain mean rate does (the white
+// noise over the rest, N / sqrt(T)), at every rate. Weighting each 0.1-s block by its own
+// scatter did not at 60 Hz (6 samples a block): the chance quiet block took over, and the
+// error came out 1.7 times the optimum.
+TEST(PdrCore, RestLearnsTheVerticalBiasAsWellAsItsMeanAtEveryRate) {
+  const double density = 0.0012;  // rad/s/sqrt(Hz): the simulator's gyro (4.2 deg/sqrt(h))
+  const double rest_s = 9.0, bias_z = 0.001;
+  for (const double rate : {60.0, 100.0, 200.0}) {
+    const double dt = 1.0 / rate;
+    std::normal_distribution<double> nw(0.0, density * std::sqrt(rate)), na(0.0, 0.005);
+    double sum_sq = 0.0;
+    const int runs = 100;
+    for (int run = 0; run < runs; ++run) {
+      std::mt19937 rng(100 + run);
+      PdrCore core;
+      for (int k = 0; k * dt < rest_s; ++k) {
+        ImuSample s;
+        s.t = k * dt;
+        s.accel = Eigen::Vector3d(na(rng), na(rng), kG + na(rng));
+        s.gyro = Eigen::Vector3d(nw(rng), nw(rng), bias_z + nw(rng));
+        core.push(s);
+      }
+      const double e = core.gyro_bias().z() - bias_z;
+      sum_sq += e * e;
+    }
+    const double rms = std::sqrt(sum_sq / runs), optimum = density / std::sqrt(rest_s);
+    EXPECT_LT(rms, 1.15 * optimum) << rate << " Hz";
+  }
+}
+
 TEST(PdrCore, IrregularTimestampsAreCountedNeverFatal) {
   std::mt19937 rng(3);
   const Eigen::Quaterniond q = Eigen::Quaterniond::Identity();

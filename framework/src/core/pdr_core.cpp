@@ -13,6 +13,10 @@ namespace pdrnav {
 namespace {
 using angles::wrap_pi;
 
+// The fewest samples a zero yaw-rate block averages, and how many of a rest's blocks set
+// the noise level below which none is weighted (see accumulate_rest_rate).
+constexpr std::uint32_t kZaruMinBlockSamples = 20;
+constexpr std::size_t kZaruVarianceMemory = 256;
 
 double yaw_enu_of(const Eigen::Quaterniond& q) {
   const Eigen::Matrix3d r = q.toRotationMatrix();
@@ -405,11 +409,13 @@ bool PdrCore::process(const Pending& p, bool still) {
       accumulate_rest_rate(p, gyro, standing);
     } else {
       rest_block_ = RestRateBlock{};
+      rest_block_variances_.clear();
     }
     accumulate_stance(p, gyro, accel);
     record(p, true);
   } else {
     rest_block_ = RestRateBlock{};
+    rest_block_variances_.clear();
     motion_filled_ = 0;
     motion_sum_.setZero();
     record(p, false);
@@ -483,9 +489,25 @@ void PdrCore::accumulate_rest_rate(const Pending& p, const Eigen::Vector3d& gyro
   b.sum += w_up;
   b.sum_sq += w_up * w_up;
   const auto& f = params_.filter;
-  if (p.s.t - b.t0 < f.zaru_block_s) return;
+  // A block is weighted by its scatter (a creeping foot's blocks count less), so the scatter
+  // must be a usable variance. Two rules keep a chance low scatter from taking over a rest:
+  // - samples enough: the sample variance of n readings is off by sqrt(2 / (n - 1)), 33 % at
+  //   20 (0.1 s at 200 Hz) but 63 % at 6 (0.1 s at 60 Hz); a slow log's blocks are longer;
+  // - no block below the rest's median block variance (the standing foot's noise): a block
+  //   of white noise that came out quiet by chance is not more accurate.
+  // Weighting each block by its own scatter alone, one quiet 60-Hz block (its sd 0.25 deg/s
+  // where the noise is 0.54, and its mean +0.33 deg/s) moved a rest's vertical bias by
+  // 0.05 deg/s; over twelve simulated walks the bias came out 0.039 deg/s rms off, where the
+  // rest's plain mean is off by 0.023 (the white noise over the rest).
+  if (p.s.t - b.t0 < f.zaru_block_s || b.n < kZaruMinBlockSamples) return;
   const double mean = b.sum / b.n;
-  const double scatter = std::sqrt(std::max(0.0, b.sum_sq / b.n - mean * mean) / b.n);
+  const double var = std::max(0.0, b.sum_sq - b.sum * mean) / (b.n - 1);
+  if (rest_block_variances_.size() == kZaruVarianceMemory) rest_block_variances_.erase(rest_block_variances_.begin());
+  rest_block_variances_.push_back(var);
+  median_scratch_ = rest_block_variances_;
+  const auto mid = median_scratch_.begin() + static_cast<std::ptrdiff_t>(median_scratch_.size() / 2);
+  std::nth_element(median_scratch_.begin(), mid, median_scratch_.end());
+  const double scatter = std::sqrt(std::max(var, *mid) / b.n);
   apply(filter_.zero_yaw_rate_update(mean, up_body, std::max(f.zaru_noise_rad_s, scatter)), standing);
   b = RestRateBlock{};
 }

@@ -4,7 +4,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(pdrnav_library_consumer LANGUAGES CXX)
 
-find_package(pdrnav 0.10 REQUIRED)
+find_package(pdrnav 0.11 REQUIRED)
 
 add_executable(footfalls footfalls.cpp)
 target_link_libraries(footfalls PRIVATE pdrnav::pdrnav)

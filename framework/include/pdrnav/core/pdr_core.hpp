@@ -188,6 +188,10 @@ class PdrCore {
     double sum = 0.0, sum_sq = 0.0;  // of the vertical rate
   };
   RestRateBlock rest_block_;
+  // The rest's blocks' sample variances so far (the latest kZaruVarianceMemory): their median
+  // is the standing foot's noise, below which no block is weighted (accumulate_rest_rate).
+  std::vector<double> rest_block_variances_;
+  std::vector<double> median_scratch_;
 
   // The open stance.
   bool in_stance_ = false;
