@@ -148,6 +148,24 @@ TEST_F(CoreStarts, LowSampleRatesAreTrackedWithAndWithoutAntiAliasing) {
   }
 }
 
+// At 60 Hz sampled at the instant a heel strike's burst is one sample or none, and every
+// swing lands 0.8-1.4 m/s off. The velocity gate's variance holds what the sampling may hide
+// (the swing's second differences), so those landings are stances; before, the gate refused
+// 2-3 of them per walk (seeds 1-3) until it yielded 3 s later.
+TEST_F(CoreStarts, AliasedLandingsAreStances) {
+  for (int seed : {1, 2, 3}) {
+    const std::string out = (dir_ / ("aliased" + std::to_string(seed))).string();
+    cli("simulate --scenario '" + kConfig + "/scenarios/short.yaml' --output '" + out + "' --seed " +
+        std::to_string(seed) + " --rate 60 --sampling point --json");
+    run(out + "/imu.csv", out + "/track.csv");
+    const std::string score = cli("evaluate --truth '" + out + "' '" + out + "/track.csv' --align 5 --json");
+    std::printf("[ figures  ] short at 60 Hz point-sampled, seed %d: missed %.0f, mean %.2f %%\n", seed,
+                json_number(score, "missed"), json_number(score, "mean_pct"));
+    EXPECT_LE(json_number(score, "missed"), 1.0) << seed;
+    EXPECT_LT(json_number(score, "mean_pct"), 3.0) << seed;
+  }
+}
+
 // A run (walk 35) read as a plain canonical CSV: the profile that says where its gyro clips
 // (500 deg/s) is not there, so the clipped swings leave velocity errors the filter does not
 // expect and the velocity gate refuses the stances after them. No swing lasts 3 s: then the

@@ -252,7 +252,7 @@ bool PdrCore::velocity_consistent_with_rest() const {
   const double gate = params_.detector.velocity_gate_chi2;
   if (gate <= 0) return true;
   Eigen::Matrix3d s = filter_.covariance().block<3, 3>(ErrorStateFilter::kVel, ErrorStateFilter::kVel);
-  s.diagonal().array() += params_.filter.zupt_noise_mps * params_.filter.zupt_noise_mps + gate_landing_var_;
+  s.diagonal().array() += params_.filter.zupt_noise_mps * params_.filter.zupt_noise_mps + gate_landing_var_ + swing_integration_var_;
   const Eigen::Vector3d& v = ins_.state().v;
   return v.dot(s.llt().solve(v)) <= gate;
 }
@@ -364,6 +364,7 @@ bool PdrCore::process(const Pending& p, bool still) {
   if (p.dt > 0) {
     ins_.integrate(prev_gyro_, gyro, prev_accel_, accel, p.dt);
     filter_.propagate(ins_.rotation(), ins_.specific_force_world(), p.dt);
+    if (prev_accels_ >= 2) note_unresolved_motion(accel, p.dt);
     if (params_.filter.gyro_saturation_rad_s > 0) inflate_for_clipping(p);
     if (params_.filter.accel_saturation_mps2 > 0) inflate_for_accel_clipping(p, clipped_accel);
     ++stats_.samples_navigated;
@@ -372,6 +373,8 @@ bool PdrCore::process(const Pending& p, bool still) {
   // threshold of a brisk gait could otherwise take it in.
   if (clipped_accel) still = false;
   nav_t_ = p.s.t;
+  prev2_accel_ = prev_accel_;
+  if (prev_accels_ < 2) ++prev_accels_;
   prev_gyro_ = gyro;
   prev_accel_ = accel;
 
@@ -412,6 +415,7 @@ bool PdrCore::process(const Pending& p, bool still) {
       rest_block_variances_.clear();
     }
     accumulate_stance(p, gyro, accel);
+    swing_integration_var_ = 0.0;
     record(p, true);
   } else {
     rest_block_ = RestRateBlock{};
@@ -467,6 +471,26 @@ void PdrCore::take_back_stance_updates() {
                                 params_.detector.stance_motion_window_s);
   motion_filled_ = 0;
   motion_sum_.setZero();
+}
+
+void PdrCore::note_unresolved_motion(const Eigen::Vector3d& accel, double dt) {
+  // What the samples cannot show, the integration cannot know: a heel strike's burst (tens of
+  // m/s^2 for about 10 ms) in a log sampled at 60 Hz without an anti-alias filter is one sample
+  // or none, and each swing lands with a velocity error of tenths of a m/s to 1 m/s that no
+  // error model of the sensor holds. Its size shows in the second difference of the specific
+  // force: a lone sample A between quiet ones is an impulse whose area the step integrals may
+  // miss by up to A dt, while the second differences around it are A, -2A, A (6 A^2 in sum of
+  // squares), so each step adds (|d2f| dt / sqrt(6))^2. (For a resolved signal the
+  // trapezoid's error is dt/12 of the second difference, far less; for content at the Nyquist
+  // rate, dt / (2 pi) in rms over the phase. The simulated walks below keep the same footfalls
+  // for factors 0.3 to 0.45, and lose 20-36 from 1/6 down.) Summed over the swing, it widens
+  // only the velocity gate (velocity_consistent_with_rest), not the filter: a landing whose
+  // velocity is off by what the sampling hides is a landing, and the stance update then takes
+  // that velocity with the filter's own weights. Every shared log (200 Hz and above) and every
+  // simulated walk at 100 Hz and above, or averaged at 60 Hz, keeps its footfalls; simulated
+  // `short` at 60 Hz point-sampled (8 seeds) missed 20 footfalls before, 3 now.
+  const double e = (accel - 2.0 * prev_accel_ + prev2_accel_).norm() * dt / std::sqrt(6.0);
+  swing_integration_var_ += e * e;
 }
 
 void PdrCore::record(const Pending& p, bool still) {

@@ -121,6 +121,7 @@ class PdrCore {
   void apply(const ErrorStateFilter::Vector& dx, bool standing = false);
   void accumulate_stance(const Pending& p, const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel);
   // One zero angular rate update per block of a rest (FilterParameters::zaru_block_s).
+  void note_unresolved_motion(const Eigen::Vector3d& accel, double dt);
   void accumulate_rest_rate(const Pending& p, const Eigen::Vector3d& gyro, bool standing);
   void record(const Pending& p, bool still);
   // A "stance" in which the foot moves slowly (DetectorParameters::stance_motion_window_s).
@@ -176,6 +177,9 @@ class PdrCore {
   // Previous navigated sample (bias-corrected).
   Eigen::Vector3d prev_gyro_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d prev_accel_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d prev2_accel_ = Eigen::Vector3d::Zero();
+  int prev_accels_ = 0;                // navigated samples so far, up to 2
+  double swing_integration_var_ = 0.0; // since the last stance sample (note_unresolved_motion)
   double nav_t_ = 0.0;
 
   std::uint32_t clip_run_[3] = {0, 0, 0};  // consecutive clipped samples per gyro axis
