@@ -32,7 +32,10 @@ def read_canonical(path):
             cols = [header.index(c) for c in ("t", "gx", "gy", "gz", "ax", "ay", "az")]
         except ValueError as e:
             raise SystemExit(f"{path}:1: not a canonical IMU CSV ({e})")
-        data = np.loadtxt(f, delimiter=",", ndmin=2)
+        try:
+            data = np.loadtxt(f, delimiter=",", ndmin=2)
+        except ValueError as e:  # numpy names the row (counted after the header) and column
+            raise SystemExit(f"{path}: {e}")
     if data.shape[0] < 50:
         raise SystemExit(f"{path}: only {data.shape[0]} samples")
     return data[:, cols[0]], data[:, cols[1:4]], data[:, cols[4:7]]
@@ -83,7 +86,10 @@ def run(t, gyro, acc, window, threshold):
     rows = []
     in_stance = False
     last = None
+    progress = sys.stderr.isatty() and n > 200000  # a long log takes a while in Python
     for k in range(1, n):
+        if progress and k % 20000 == 0:
+            print(f"\rzupt-baseline: {100 * k // n:3d} %", end="", file=sys.stderr, flush=True)
         dt = t[k] - t[k - 1]
         if not dt > 0:
             continue
@@ -117,6 +123,8 @@ def run(t, gyro, acc, window, threshold):
             rows.append((t[k - 1], p[0], p[1], p[2], heading))
             last = p.copy()
         in_stance = bool(still[k])
+    if progress:
+        print("\r" + " " * 24 + "\r", end="", file=sys.stderr, flush=True)
     if in_stance:
         rows.append((t[-1], p[0], p[1], p[2], rows[-1][4] if rows else 0.0))
     return rows, int(still.sum())

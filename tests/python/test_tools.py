@@ -1,12 +1,15 @@
 # evaluate_gcp, igrf and simulate give what `pdrnav evaluate --gcp`, `pdrnav igrf` and
-# `pdrnav simulate` give.
+# `pdrnav simulate` give; tools/zupt-baseline.py tracks a simulated walk.
 import csv
+import json
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
 import pdrnav
-from conftest import CONFIG, LORD, cli, cli_json
+from conftest import CONFIG, LORD, REPO, cli, cli_json
 
 
 @pytest.mark.parametrize("walk", ["32", "35"])
@@ -81,8 +84,6 @@ def test_simulate_equals_cli(tmp_path):
     with open(tmp_path / "footfalls.csv", newline="") as f:
         footfalls = list(csv.DictReader(f))
     np.testing.assert_allclose(sim["footfalls"]["t"], [float(r["t"]) for r in footfalls], atol=5.1e-7)
-    import json
-
     assert sim["meta"] == json.loads((tmp_path / "meta.json").read_text())
     # The simulated walk runs through the core as the CLI runs imu.csv.
     r = pdrnav.run(CONFIG / "pdr-only.yaml", tmp_path / "imu.csv")
@@ -138,10 +139,6 @@ def test_simulate_dropouts_as_cli(tmp_path):
 def test_zupt_baseline_tracks_a_simulated_walk(tmp_path):
     # tools/zupt-baseline.py, the plain ZUPT INS pdrnav is compared with (docs/accuracy.md):
     # its track is scored by `pdrnav evaluate` like pdrnav's own, footfall by footfall.
-    import subprocess
-    import sys
-
-    from conftest import REPO
     sim = tmp_path / "sim"
     cli("simulate", "--scenario", CONFIG / "scenarios" / "short.yaml", "--output", sim, "--seed", 1,
         "--rate", 100, "--sampling", "average", "--no-progress")
@@ -149,7 +146,6 @@ def test_zupt_baseline_tracks_a_simulated_walk(tmp_path):
     p = subprocess.run([sys.executable, str(REPO / "tools" / "zupt-baseline.py"), str(sim / "imu.csv"), str(track),
                         "--threshold", "1e5", "--json"], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
-    import json
     summary = json.loads(p.stdout)
     assert summary["footfalls"] > 250
     score = cli_json("evaluate", track, "--truth", sim, "--align", 5)

@@ -182,18 +182,18 @@ TEST(PdrCore, ZaruLearnsInRestsNotInStrideStances) {
 
 // A rest learns the vertical gyro bias as well as the rest's plain mean rate does (the white
 // noise over the rest, N / sqrt(T)), at every rate. Weighting each 0.1-s block by its own
-// scatter did not at 60 Hz (6 samples a block): the chance quiet block took over, and the
-// error came out 1.7 times the optimum.
+// scatter did not at 60 Hz (6 samples a block): a chance quiet block took over, and the
+// error came out 1.24 times the optimum here (1.7 on simulated walks).
 TEST(PdrCore, RestLearnsTheVerticalBiasAsWellAsItsMeanAtEveryRate) {
   const double density = 0.0012;  // rad/s/sqrt(Hz): the simulator's gyro (4.2 deg/sqrt(h))
   const double rest_s = 9.0, bias_z = 0.001;
   for (const double rate : {60.0, 100.0, 200.0}) {
     const double dt = 1.0 / rate;
-    std::normal_distribution<double> nw(0.0, density * std::sqrt(rate)), na(0.0, 0.005);
     double sum_sq = 0.0;
     const int runs = 100;
     for (int run = 0; run < runs; ++run) {
       std::mt19937 rng(100 + run);
+      std::normal_distribution<double> nw(0.0, density * std::sqrt(rate)), na(0.0, 0.005);
       PdrCore core;
       for (int k = 0; k * dt < rest_s; ++k) {
         ImuSample s;

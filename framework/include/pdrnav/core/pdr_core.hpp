@@ -120,8 +120,9 @@ class PdrCore {
   // standing: the correction was made while the walker stood (counted as a rest correction).
   void apply(const ErrorStateFilter::Vector& dx, bool standing = false);
   void accumulate_stance(const Pending& p, const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel);
-  // One zero angular rate update per block of a rest (FilterParameters::zaru_block_s).
+  // The velocity error the sampling may hide this step, for the velocity gate.
   void note_unresolved_motion(const Eigen::Vector3d& accel, double dt);
+  // One zero angular rate update per block of a rest (FilterParameters::zaru_block_s).
   void accumulate_rest_rate(const Pending& p, const Eigen::Vector3d& gyro, bool standing);
   void record(const Pending& p, bool still);
   // A "stance" in which the foot moves slowly (DetectorParameters::stance_motion_window_s).
