@@ -30,10 +30,12 @@ class CoreStarts : public ScratchDirTest {
     EXPECT_EQ(r.status, expect_status) << args << "\n" << r.output;
     return r.output;
   }
-  std::string simulate(const std::string& scenario_path, int seed, double rate_hz) {
-    const std::string out = (dir_ / ("sim_" + std::to_string(seed) + "_" + std::to_string(static_cast<int>(rate_hz)))).string();
+  // sampling: "point" or "average"; "" keeps the scenario's.
+  std::string simulate(const std::string& scenario_path, int seed, double rate_hz, const std::string& sampling = "") {
+    const std::string out =
+        (dir_ / ("sim_" + std::to_string(seed) + "_" + std::to_string(static_cast<int>(rate_hz)) + sampling)).string();
     cli("simulate --scenario '" + scenario_path + "' --output '" + out + "' --seed " + std::to_string(seed) +
-        " --rate " + std::to_string(rate_hz) + " --json");
+        " --rate " + std::to_string(rate_hz) + (sampling.empty() ? "" : " --sampling " + sampling) + " --json");
     return out;
   }
   std::string run(const std::string& input, const std::string& track, const std::string& extra = "",
@@ -131,9 +133,7 @@ TEST_F(CoreStarts, HighSampleRatesAreTracked) {
 TEST_F(CoreStarts, LowSampleRatesAreTrackedWithAndWithoutAntiAliasing) {
   for (const char* sampling : {"point", "average"}) {
     for (double rate : {60.0, 100.0}) {
-      const std::string out = (dir_ / ("low_" + std::string(sampling) + std::to_string(static_cast<int>(rate)))).string();
-      cli("simulate --scenario '" + kConfig + "/scenarios/short.yaml' --output '" + out + "' --seed 1 --rate " +
-          std::to_string(rate) + " --sampling " + sampling + " --json");
+      const std::string out = simulate(kConfig + "/scenarios/short.yaml", 1, rate, sampling);
       const std::string json = run(out + "/imu.csv", out + "/track.csv");
       const std::string score = cli("evaluate --truth '" + out + "' '" + out + "/track.csv' --align 5 --json");
       std::printf("[ figures  ] short at %.0f Hz, %s sampling: %.0f footfalls, missed %.0f, mean %.2f %% max %.2f %%, "
@@ -154,9 +154,7 @@ TEST_F(CoreStarts, LowSampleRatesAreTrackedWithAndWithoutAntiAliasing) {
 // 2-3 of them per walk (seeds 1-3) until it yielded 3 s later.
 TEST_F(CoreStarts, AliasedLandingsAreStances) {
   for (int seed : {1, 2, 3}) {
-    const std::string out = (dir_ / ("aliased" + std::to_string(seed))).string();
-    cli("simulate --scenario '" + kConfig + "/scenarios/short.yaml' --output '" + out + "' --seed " +
-        std::to_string(seed) + " --rate 60 --sampling point --json");
+    const std::string out = simulate(kConfig + "/scenarios/short.yaml", seed, 60.0, "point");
     run(out + "/imu.csv", out + "/track.csv");
     const std::string score = cli("evaluate --truth '" + out + "' '" + out + "/track.csv' --align 5 --json");
     std::printf("[ figures  ] short at 60 Hz point-sampled, seed %d: missed %.0f, mean %.2f %%\n", seed,

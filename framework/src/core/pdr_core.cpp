@@ -96,6 +96,7 @@ void PdrCore::start(const AlignmentResult& a) {
   // Integration starts from the last still sample: the foot at rest, level as aligned.
   prev_gyro_.setZero();
   prev_accel_ = a.q_nb.conjugate() * Eigen::Vector3d(0.0, 0.0, a.gravity_mps2);
+  prev2_accel_ = prev_accel_;  // at rest before that, too (note_unresolved_motion)
 }
 
 bool PdrCore::push(const ImuSample& raw) {
@@ -364,7 +365,7 @@ bool PdrCore::process(const Pending& p, bool still) {
   if (p.dt > 0) {
     ins_.integrate(prev_gyro_, gyro, prev_accel_, accel, p.dt);
     filter_.propagate(ins_.rotation(), ins_.specific_force_world(), p.dt);
-    if (prev_accels_ >= 2) note_unresolved_motion(accel, p.dt);
+    note_unresolved_motion(accel, p.dt);
     if (params_.filter.gyro_saturation_rad_s > 0) inflate_for_clipping(p);
     if (params_.filter.accel_saturation_mps2 > 0) inflate_for_accel_clipping(p, clipped_accel);
     ++stats_.samples_navigated;
@@ -374,7 +375,6 @@ bool PdrCore::process(const Pending& p, bool still) {
   if (clipped_accel) still = false;
   nav_t_ = p.s.t;
   prev2_accel_ = prev_accel_;
-  if (prev_accels_ < 2) ++prev_accels_;
   prev_gyro_ = gyro;
   prev_accel_ = accel;
 
@@ -411,15 +411,13 @@ bool PdrCore::process(const Pending& p, bool still) {
     if (f.zaru && rest && !p.bridged) {
       accumulate_rest_rate(p, gyro, standing);
     } else {
-      rest_block_ = RestRateBlock{};
-      rest_block_variances_.clear();
+      end_rest_rate();
     }
     accumulate_stance(p, gyro, accel);
     swing_integration_var_ = 0.0;
     record(p, true);
   } else {
-    rest_block_ = RestRateBlock{};
-    rest_block_variances_.clear();
+    end_rest_rate();
     motion_filled_ = 0;
     motion_sum_.setZero();
     record(p, false);
@@ -534,6 +532,11 @@ void PdrCore::accumulate_rest_rate(const Pending& p, const Eigen::Vector3d& gyro
   const double scatter = std::sqrt(std::max(var, *mid) / b.n);
   apply(filter_.zero_yaw_rate_update(mean, up_body, std::max(f.zaru_noise_rad_s, scatter)), standing);
   b = RestRateBlock{};
+}
+
+void PdrCore::end_rest_rate() {
+  rest_block_ = RestRateBlock{};
+  rest_block_variances_.clear();
 }
 
 void PdrCore::accumulate_stance(const Pending& p, const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel) {

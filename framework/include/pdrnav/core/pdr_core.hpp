@@ -124,6 +124,7 @@ class PdrCore {
   void note_unresolved_motion(const Eigen::Vector3d& accel, double dt);
   // One zero angular rate update per block of a rest (FilterParameters::zaru_block_s).
   void accumulate_rest_rate(const Pending& p, const Eigen::Vector3d& gyro, bool standing);
+  void end_rest_rate();  // the rest is over: its block and its block variances go
   void record(const Pending& p, bool still);
   // A "stance" in which the foot moves slowly (DetectorParameters::stance_motion_window_s).
   bool moving_in_stance(const Pending& p);
@@ -179,7 +180,6 @@ class PdrCore {
   Eigen::Vector3d prev_gyro_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d prev_accel_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d prev2_accel_ = Eigen::Vector3d::Zero();
-  int prev_accels_ = 0;                // navigated samples so far, up to 2
   double swing_integration_var_ = 0.0; // since the last stance sample (note_unresolved_motion)
   double nav_t_ = 0.0;
 
