@@ -1,6 +1,6 @@
 #include "pdrnav/core/error_state_filter.hpp"
 
-#include <Eigen/Cholesky>
+#include <Eigen/LU>  // fixed-size inverse
 
 namespace pdrnav {
 
@@ -33,19 +33,18 @@ void ErrorStateFilter::propagate(const Eigen::Matrix3d& r_nb, const Eigen::Vecto
   const Eigen::Matrix3d fvba = -r_nb * dt;
   const Eigen::Matrix3d& fphibg = fvba;
 
-  // A = F P, one block row at a time (the bias and height rows are unchanged).
-  Matrix a = p_;
-  a.middleRows<3>(kPos).noalias() += dt * p_.middleRows<3>(kVel);
-  a.middleRows<3>(kVel).noalias() += fvphi * p_.middleRows<3>(kAtt);
-  a.middleRows<3>(kVel).noalias() += fvba * p_.middleRows<3>(kAccelBias);
-  a.middleRows<3>(kAtt).noalias() += fphibg * p_.middleRows<3>(kGyroBias);
-
-  // P = A F^T, one block column at a time.
-  p_ = a;
-  p_.middleCols<3>(kPos).noalias() += dt * a.middleCols<3>(kVel);
-  p_.middleCols<3>(kVel).noalias() += a.middleCols<3>(kAtt) * fvphi.transpose();
-  p_.middleCols<3>(kVel).noalias() += a.middleCols<3>(kAccelBias) * fvba.transpose();
-  p_.middleCols<3>(kAtt).noalias() += a.middleCols<3>(kGyroBias) * fphibg.transpose();
+  // P = F P F^T in place. F P changes only the position, velocity and attitude block rows,
+  // each from rows that are still unchanged when it is computed (position from velocity,
+  // velocity from attitude and accel bias, attitude from gyro bias): no copy of P is needed.
+  p_.middleRows<3>(kPos).noalias() += dt * p_.middleRows<3>(kVel);
+  p_.middleRows<3>(kVel).noalias() += fvphi * p_.middleRows<3>(kAtt);
+  p_.middleRows<3>(kVel).noalias() += fvba * p_.middleRows<3>(kAccelBias);
+  p_.middleRows<3>(kAtt).noalias() += fphibg * p_.middleRows<3>(kGyroBias);
+  // (F P) F^T: the same for the block columns, in the same order.
+  p_.middleCols<3>(kPos).noalias() += dt * p_.middleCols<3>(kVel);
+  p_.middleCols<3>(kVel).noalias() += p_.middleCols<3>(kAtt) * fvphi.transpose();
+  p_.middleCols<3>(kVel).noalias() += p_.middleCols<3>(kAccelBias) * fvba.transpose();
+  p_.middleCols<3>(kAtt).noalias() += p_.middleCols<3>(kGyroBias) * fphibg.transpose();
 
   // Q: white accel/gyro noise and bias random walks; isotropic, so R Q R^T = Q.
   const double qv = params_.accel_noise_mps2 * params_.accel_noise_mps2 * dt;
@@ -78,10 +77,15 @@ template <int M>
 ErrorStateFilter::Vector ErrorStateFilter::update(const Eigen::Matrix<double, kStates, M>& pht,
                                                   const Eigen::Matrix<double, M, M>& s,
                                                   const Eigen::Matrix<double, M, 1>& innovation) {
-  const Eigen::Matrix<double, M, kStates> kt = s.llt().solve(pht.transpose());
-  const Vector dx = kt.transpose() * innovation;
-  p_.noalias() -= kt.transpose() * pht.transpose();
-  p_ = 0.5 * (p_ + p_.transpose()).eval();
+  // Small fixed sizes (M <= 3): the closed-form inverse of the SPD S and coefficient-wise
+  // products; Eigen's blocked GEMM and triangular solves cost more than the arithmetic here.
+  const Eigen::Matrix<double, M, M> s_inv = s.inverse();
+  const Eigen::Matrix<double, kStates, M> k = pht.lazyProduct(s_inv);
+  const Vector dx = k.lazyProduct(innovation);
+  p_.noalias() -= k.lazyProduct(pht.transpose());
+  // Symmetrise (rounding would otherwise let P drift from symmetry over millions of steps).
+  for (int j = 0; j < kStates; ++j)
+    for (int i = j + 1; i < kStates; ++i) p_(i, j) = p_(j, i) = 0.5 * (p_(i, j) + p_(j, i));
   return dx;
 }
 

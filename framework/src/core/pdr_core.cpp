@@ -487,8 +487,7 @@ void PdrCore::note_unresolved_motion(const Eigen::Vector3d& accel, double dt) {
   // that velocity with the filter's own weights. Every shared log (200 Hz and above) and every
   // simulated walk at 100 Hz and above, or averaged at 60 Hz, keeps its footfalls; simulated
   // `short` at 60 Hz point-sampled (8 seeds) missed 20 footfalls before, 3 now.
-  const double e = (accel - 2.0 * prev_accel_ + prev2_accel_).norm() * dt / std::sqrt(6.0);
-  swing_integration_var_ += e * e;
+  swing_integration_var_ += (accel - 2.0 * prev_accel_ + prev2_accel_).squaredNorm() * (dt * dt / 6.0);
 }
 
 void PdrCore::record(const Pending& p, bool still) {
