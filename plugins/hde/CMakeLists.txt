@@ -8,7 +8,8 @@ add_library(pdrnav_hde STATIC
   src/drift_filter.cpp
   src/straight_leg_detector.cpp
   src/dominant_directions.cpp
-  src/heading_drift_eliminator.cpp)
+  src/heading_drift_eliminator.cpp
+  src/magnetic_noise_estimate.cpp)
 add_library(pdrnav::hde ALIAS pdrnav_hde)
 target_include_directories(pdrnav_hde PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pdrnav_hde PUBLIC Eigen3::Eigen pdrnav::sdk)

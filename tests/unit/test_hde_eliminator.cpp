@@ -394,17 +394,47 @@ TEST(HdeEliminator, TunnelBendOf300MetresRadiusIsNotFlattened) {
   EXPECT_NEAR(wrap_pi(r.back().fused_walk_dir - 120.0 * kDeg) / kDeg, 0.0, 1.5);
 }
 
+TEST(HdeEliminator, TheCurvesLastMetresAfterItsBreakAreNotTakenForDrift) {
+  // A 600-m radius bend through 20 deg (209 m, 0.095 deg per metre) between two 300-m
+  // straights, a 30 deg/h drift. The bend is found once it has turned by a few degrees, and
+  // the run that begins at that break may hold its last tens of metres: taken into the next
+  // stretch they read as hundreds of deg/h of drift and tilt the stretch's direction. The
+  // walked direction's error over the second straight, seeds 1-16: 0.56 deg on average,
+  // 1.15 at worst; with those metres in the stretch, 1.39 and 9.32.
+  double worst = 0.0, sum = 0.0;
+  for (unsigned seed = 1; seed <= 16; ++seed) {
+    HeadingDriftEliminator aid(default_params(Mode::straight_path));
+    Host host(aid);
+    Pdr pdr(drifting(30.0, seed));
+    Path p;
+    p.straight(80, 300);
+    p.arc(80, 600, 20);
+    const std::size_t after = p.dirs.size();
+    p.straight(100, 300);
+    const auto r = walk(p, pdr, host);
+    const double e = std::abs(leg_error(r, after + 60, r.size())) / kDeg;
+    worst = std::max(worst, e);
+    sum += e;
+  }
+  std::printf("[ figures  ] after the bend: %.2f deg on average, %.2f at worst\n", sum / 16.0, worst);
+  EXPECT_LT(worst, 2.0);
+  EXPECT_LT(sum / 16.0, 0.8);
+}
+
 namespace {
 // A rail tunnel: 400 m straight, a 300-m radius bend through 40 deg, 400 m straight, with a
 // drift that grows from 30 to 120 deg/h as the bend begins (the walker's pace changes), which
 // the stretch before it cannot foresee. A magnetometer, when given, reads the true heading of
-// body x with a 5-deg offset, the rails' +-8 deg pattern of 35 m, and 1 deg of noise. The
-// walked direction's error (deg) over the last stretch's strides.
-double tunnel_after_bend_error_deg(bool magnetometer, unsigned seed) {
+// body x with a 5-deg offset, the rails' +-8 deg pattern of 35 m, and 1 deg of noise, weighed
+// at the prior (40 deg a reading) or as the stretches measured it. The walked direction's
+// error (deg) over the last stretch's strides.
+enum class Magnetometer { none, prior, measured };
+double tunnel_after_bend_error_deg(Magnetometer m, unsigned seed) {
   auto params = default_params(Mode::straight_path);
-  params.use_magnetometer = magnetometer;
+  params.use_magnetometer = m != Magnetometer::none;
   params.mag_stride_sigma_rad = 40.0 * kDeg;  // the plugin's defaults
   params.mag_offset_walk_rad_sqrt_m = 0.05 * kDeg;
+  params.mag_sigma_measured = m == Magnetometer::measured;
   HeadingDriftEliminator aid(params);
   Host host(aid);
   Pdr pdr(drifting(30.0, seed));
@@ -417,7 +447,7 @@ double tunnel_after_bend_error_deg(bool magnetometer, unsigned seed) {
     if (i == t.bend) pdr.wander(120.0);
     FootfallInput in = pdr.footfall(p.dirs[i]);
     const double s = Path::kStride * static_cast<double>(i);
-    if (magnetometer)
+    if (m != Magnetometer::none)
       in.mag_heading_rad = wrap_two_pi(p.dirs[i] + (7.0 + 5.0 + 8.0 * std::sin(2.0 * std::numbers::pi * s / 35.0) +
                                                     noise(rng)) * kDeg);  // mount yaw 7 deg, as the PDR's
     r.push_back(host.step(in, p.dirs[i]));
@@ -429,21 +459,27 @@ double tunnel_after_bend_error_deg(bool magnetometer, unsigned seed) {
 TEST(HdeEliminator, AMagneticHeadingCarriesTheHeadingThroughABend) {
   // Straight-path mode alone carries the drift of the stretch before the bend through it, and
   // the stretch after starts from what that gathered (90 deg/h over the bend's 230 s, partly
-  // learnt back: 1.0-2.2 deg left here). The disturbed magnetometer's offset, learnt on the
-  // first stretch, tells how far the heading turned in the bend: 0.65-1.2 deg left, at the
-  // default weight (40 deg a footfall: it trusts the rails' pattern to average out only over
-  // hundreds of strides).
-  double sum_alone = 0.0, sum_with = 0.0;
+  // learnt back: 1.3-3.7 deg left here). The disturbed magnetometer's offset, learnt on the
+  // first stretch, tells how far the heading turned in the bend. At the prior's weight (40 deg
+  // a reading: the rails' pattern trusted to average out only over hundreds of strides) that
+  // leaves 0.6-1.8 deg; weighed as the first stretch measured the pattern (it averages out
+  // within its 35 m), 0.1-0.6 deg.
+  double sum[3] = {0.0, 0.0, 0.0};
   for (unsigned seed : {1u, 2u, 3u}) {
-    const double alone = tunnel_after_bend_error_deg(false, seed);
-    const double with = tunnel_after_bend_error_deg(true, seed);
+    const double alone = tunnel_after_bend_error_deg(Magnetometer::none, seed);
+    const double prior = tunnel_after_bend_error_deg(Magnetometer::prior, seed);
+    const double measured = tunnel_after_bend_error_deg(Magnetometer::measured, seed);
     EXPECT_GT(std::abs(alone), 0.8) << "seed " << seed;
-    EXPECT_LT(std::abs(with), 0.7 * std::abs(alone)) << "seed " << seed << ": " << with << " against " << alone;
-    std::printf("[ figures  ] seed %u: %.2f without, %.2f with\n", seed, alone, with);
-    sum_alone += std::abs(alone);
-    sum_with += std::abs(with);
+    EXPECT_LT(std::abs(prior), 0.7 * std::abs(alone)) << "seed " << seed << ": " << prior << " against " << alone;
+    EXPECT_LT(std::abs(measured), 0.8) << "seed " << seed;
+    std::printf("[ figures  ] seed %u: %.2f without, %.2f at the prior weight, %.2f measured\n", seed, alone, prior,
+                measured);
+    sum[0] += std::abs(alone);
+    sum[1] += std::abs(prior);
+    sum[2] += std::abs(measured);
   }
-  EXPECT_LT(sum_with, 0.6 * sum_alone);
+  EXPECT_LT(sum[1], 0.6 * sum[0]);
+  EXPECT_LT(sum[2], 0.6 * sum[1]);
 }
 
 TEST(HdeEliminator, ShadowFollowsTheHostAndActivationDoesNotJump) {

@@ -1,5 +1,5 @@
 // The parts of heuristic drift elimination (plugins/hde): the drift filter, the straight-leg
-// detector and the dominant directions.
+// detector, the dominant directions and the measured weight of a disturbed magnetometer.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +9,7 @@
 #include "hde_test_walk.hpp"
 #include "pdrnav/hde/dominant_directions.hpp"
 #include "pdrnav/hde/drift_filter.hpp"
+#include "pdrnav/hde/magnetic_noise_estimate.hpp"
 #include "pdrnav/hde/straight_leg_detector.hpp"
 
 using namespace pdrnav::hde;
@@ -182,4 +183,69 @@ TEST(HdeDominantDirections, DisagreeingOrWithdrawnLegsDoNotMakeAGrid) {
   // A leg walked in another frame (now absolute) cannot be compared with the old ones.
   EXPECT_FALSE(g.offer_leg(3, 100.0 * kDeg, 1e-4, true));
   EXPECT_EQ(g.candidates(), 1u);
+}
+
+namespace {
+// The variance per reading that MagneticNoiseEstimate measures on n residuals made by next().
+template <class Next>
+double measured_variance(std::size_t n, Next next, bool* ready_early = nullptr) {
+  MagneticNoiseEstimate e;
+  for (std::size_t i = 0; i < n; ++i) {
+    e.add(next(i));
+    if (ready_early && i + 1 == 95) *ready_early = e.ready();
+  }
+  EXPECT_TRUE(e.ready());
+  return e.variance_rad2();
+}
+}  // namespace
+
+TEST(HdeMagneticNoiseEstimate, WhiteReadingsAreWorthTheirOwnScatter) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0.0, 8.0 * kDeg);
+  bool early = true;
+  const double v = measured_variance(2000, [&](std::size_t) { return n(rng); }, &early);
+  EXPECT_FALSE(early);  // 95 readings are not enough to say
+  EXPECT_NEAR(std::sqrt(v) / kDeg, 8.0, 1.2);
+}
+
+TEST(HdeMagneticNoiseEstimate, APeriodicPatternAveragesOutWithinAPeriod) {
+  // The simulated rails: +-8 deg, 27 strides (35 m) a period, 1 deg of noise. A bend's mean
+  // of such readings is good to a fraction of a degree, but batches shorter than a period
+  // (12 strides) do not cancel, and the largest scale counts: worth ~14 deg a reading, three
+  // times the prior's weight (40 deg), never less than the readings' own scatter (5.7 deg).
+  std::mt19937 rng(4);
+  std::normal_distribution<double> n(0.0, 1.0 * kDeg);
+  const double v = measured_variance(
+      600, [&](std::size_t i) { return 8.0 * kDeg * std::sin(2.0 * std::numbers::pi * i / 27.0) + n(rng); });
+  EXPECT_GT(std::sqrt(v) / kDeg, std::sqrt(32.0 + 1.0));
+  EXPECT_LT(std::sqrt(v) / kDeg, 20.0);
+}
+
+TEST(HdeMagneticNoiseEstimate, AFieldCorrelatedOverManyStridesWeighsLittle) {
+  // Welds and joints: a first-order Gauss-Markov pattern, 8 deg, correlated over 20 strides.
+  // As white noise a reading is worth 8 sqrt((1 + a) / (1 - a)) = 50 deg; the largest batches
+  // (48 strides) see most of that, far more than the 8-deg scatter.
+  std::mt19937 rng(5);
+  const double a = std::exp(-1.0 / 20.0);
+  std::normal_distribution<double> n(0.0, 8.0 * kDeg * std::sqrt(1.0 - a * a));
+  double x = 0.0;
+  const double v = measured_variance(4000, [&](std::size_t) { return x = a * x + n(rng); });
+  EXPECT_GT(std::sqrt(v) / kDeg, 30.0);
+  EXPECT_LT(std::sqrt(v) / kDeg, 60.0);
+}
+
+TEST(HdeMagneticNoiseEstimate, ABreakStartsNewBatchesAndResetForgets) {
+  MagneticNoiseEstimate e;
+  // 90 readings in runs of 10: no batch of 12 ever completes, so nothing is known.
+  for (int run = 0; run < 9; ++run) {
+    for (int i = 0; i < 10; ++i) e.add((i % 2 ? 5.0 : -5.0) * kDeg);
+    e.break_run();
+  }
+  EXPECT_EQ(e.readings(), 90u);
+  EXPECT_FALSE(e.ready());
+  for (int i = 0; i < 200; ++i) e.add((i % 2 ? 5.0 : -5.0) * kDeg);
+  EXPECT_TRUE(e.ready());
+  e.reset();
+  EXPECT_FALSE(e.ready());
+  EXPECT_EQ(e.readings(), 0u);
 }

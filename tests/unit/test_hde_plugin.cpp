@@ -174,8 +174,8 @@ TEST_F(HdePluginTest, EveryParamIsReadInCreate) {
                           "spread_deg", "min_stride_m", "max_stride_interval_s", "stride_sigma_deg", "path_sigma_deg",
                           "gate_sigmas", "max_refusals", "resume_legs", "learn_legs", "first_leg_m", "learn_in_shadow",
                           "curvature_window_m", "curvature_sigmas", "drift_prior_deg_h", "drift_walk_deg_h_sqrt_s",
-                          "turn_noise_pct", "heading_noise_deg2_s", "follow_pdr_bias", "rest_drift_update", "magnetometer", "mag_sigma_deg",
-                          "mag_offset_walk_deg_sqrt_m"})
+                          "turn_noise_pct", "heading_noise_deg2_s", "follow_pdr_bias", "rest_drift_update", "magnetometer",
+                          "mag_sigma_deg", "mag_sigma_measured", "mag_offset_walk_deg_sqrt_m"})
     EXPECT_TRUE(host_.asked.count(key)) << key;
 }
 

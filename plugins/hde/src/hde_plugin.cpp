@@ -131,6 +131,10 @@ hde::HdeParams read_params(const Host& h) {
   // pattern tens of metres (20-30 strides) long; as white noise that is worth
   // 8 deg * sqrt(2 * 12 strides) = 40 deg per footfall: 200 footfalls pin the offset to 3 deg.
   p.mag_stride_sigma_rad = bounded(h, "mag_sigma_deg", 40.0, 1.0, 180.0) * kDeg;
+  // That is a guess about a structure nobody measured: once ~125 m of stretches have shown
+  // how this one's pattern averages out (batch means of the readings' residuals), their
+  // figure replaces it (docs/hde.md, stop 30).
+  p.mag_sigma_measured = h.boolean("mag_sigma_measured", true);
   // The disturbance's mean changes as the structure does: a field fixed to the tunnel turns
   // against the Earth's in a bend (a 2-uT field against a 15-uT horizontal one: up to 0.13 rad
   // of offset per radian turned). 0.05 deg/sqrt(m): 1.2 deg over a 600-m stretch.

@@ -44,9 +44,11 @@ void HeadingDriftEliminator::seed(double fused_heading_rad, double variance_rad2
 
 void HeadingDriftEliminator::set_active(bool active) {
   active_ = active;
-  // The magnetometer's offset belongs to the disturbance where this activation began.
+  // The magnetometer's offset, and what its readings are worth, belong to the disturbance
+  // where this activation began.
   filter_.forget_offset();
   confirmed_.forget_offset();
+  mag_noise_.reset();
   reset_leg();
   detector_.reset();
   leg_fit_id_.reset();  // its leg went with the detector's run
@@ -74,6 +76,7 @@ void HeadingDriftEliminator::end_leg(LegBreak why, double t) {
   const auto& ended = detector_.ended_leg();
   if (why == LegBreak::curve) {
     curve_cooldown_ = true;
+    if (!detector_.run().empty()) after_curve_run_ = detector_.run().front().id;
     const double k = std::abs(detector_.curvature_rad_m());
     cooldown_length_m_ = k > 0.0 ? std::min(p_.leg.curvature_window_m, p_.leg.spread_rad / k)
                                  : p_.leg.curvature_window_m;
@@ -423,10 +426,22 @@ void HeadingDriftEliminator::straight_path_step(const FootfallInput& in, HdeOutp
         brk == LegBreak::curve ? "curve: stretch ended" : std::string("stretch ended (") + to_string(brk) + ")";
   }
   // A stretch is a run that has stayed straight over a whole curvature window (a bend looks
-  // straight over a few strides).
-  if (detector_.straight() && detector_.run().back().distance_m >= p_.leg.curvature_window_m) {
+  // straight over a few strides). The run that follows a curve's break may begin on more of
+  // the curve: the break came when the fitted turn got significant, not where the curve
+  // ends, and up to spread/k of it (cooldown_length_m_) can pass as straight. Those strides
+  // would enter the stretch as a drift of the curve's rate (tunnel seed 8: the last 26 m of a
+  // 400-m bend, 3.5 deg, read as -55 deg/h of drift and a heading 4 deg off). So that run's
+  // stretch leaves them out and starts a curvature window beyond them.
+  const auto& run = detector_.run();
+  const double skip_m = !run.empty() && run.front().id == after_curve_run_ ? cooldown_length_m_ : 0.0;
+  if (detector_.straight() && run.back().distance_m >= std::max(skip_m, p_.leg.curvature_window_m)) {
     if (!filter_.has_leg()) {
-      next_live_ = next_confirmed_ = std::max(next_live_, detector_.run().front().id);
+      std::uint64_t first = run.front().id;
+      for (const LegStride& s : run) {
+        if (s.distance_m - s.length_m >= skip_m) break;
+        first = s.id + 1;
+      }
+      next_live_ = next_confirmed_ = std::max(next_live_, first);
       confirmed_ = filter_;
     }
     feed_leg(in.t_s, out);
@@ -518,10 +533,19 @@ void HeadingDriftEliminator::observe_magnetometer(const FootfallInput& in) {
   if (in.mag_calibration != mag_calibration_) {
     filter_.forget_offset();
     confirmed_.forget_offset();
+    mag_noise_.reset();
     mag_calibration_ = in.mag_calibration;
   }
   const double z = wrap_pi(in.mag_heading_rad - in.pdr_heading_rad);
-  const double r = sq(p_.mag_stride_sigma_rad);
+  const double r = mag_variance();
+  // While a stretch holds the heading, the live filter's residual is the structure's field:
+  // what the weight is measured from (magnetic_noise_estimate.hpp).
+  if (p_.mag_sigma_measured && filter_.has_leg() && filter_.has_offset()) {
+    const double nu = filter_.offset_innovation(z);
+    if (nu * nu <= sq(p_.gate_sigmas) * filter_.offset_innovation_variance(r)) mag_noise_.add(nu);
+  } else {
+    mag_noise_.break_run();
+  }
   for (DriftFilter* f : {&filter_, &confirmed_}) {
     if (f == &confirmed_ && !filter_.has_leg()) continue;
     if (!f->has_offset()) {
@@ -533,6 +557,11 @@ void HeadingDriftEliminator::observe_magnetometer(const FootfallInput& in) {
     if (!refused) f->observe_offset(z, r);
     if (f == &filter_) ++(refused ? stats_.mag_refused : stats_.mag_used);
   }
+}
+
+double HeadingDriftEliminator::mag_variance() const {
+  return p_.mag_sigma_measured && mag_noise_.ready() ? std::max(kMinVariance, mag_noise_.variance_rad2())
+                                                     : sq(p_.mag_stride_sigma_rad);
 }
 
 void HeadingDriftEliminator::fill_values(const FootfallInput& in, HdeOutput& out) const {
@@ -552,6 +581,7 @@ void HeadingDriftEliminator::fill_values(const FootfallInput& in, HdeOutput& out
     if (p_.use_magnetometer) {
       v("mag_offset_deg", filter_.has_offset() ? filter_.offset_rad() / kDeg : kNaN);
       v("mag_offset_sigma_deg", filter_.has_offset() ? std::sqrt(std::max(0.0, filter_.offset_variance())) / kDeg : kNaN);
+      v("mag_sigma_deg", std::sqrt(mag_variance()) / kDeg);
     }
   }
   v("leg_strides", static_cast<double>(detector_.run().size()));

@@ -16,6 +16,7 @@
 // measurement, and the false snaps of complex buildings). docs/hde.md has the whole story.
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -24,6 +25,7 @@
 #include "pdrnav/hde/dominant_directions.hpp"
 #include "pdrnav/hde/drift_filter.hpp"
 #include "pdrnav/hde/footfall_input.hpp"
+#include "pdrnav/hde/magnetic_noise_estimate.hpp"
 #include "pdrnav/hde/straight_leg_detector.hpp"
 
 namespace pdrnav::hde {
@@ -59,6 +61,8 @@ struct HdeParams {
   // bends that the stretches cannot see. Off when use_magnetometer is false.
   bool use_magnetometer = false;
   double mag_stride_sigma_rad = 0.0;        // one footfall's heading, as white noise
+  // ... until the walk has measured it on its stretches (MagneticNoiseEstimate), if true.
+  bool mag_sigma_measured = true;
   double mag_offset_walk_rad_sqrt_m = 0.0;  // random walk of b per sqrt(metre walked)
   StraightLegParams leg;
   DriftFilterParams filter;
@@ -134,6 +138,7 @@ class HeadingDriftEliminator {
   void update_grid_reference(const FootfallInput& in);
   void offer_for_learning(const FootfallInput& in);
   void observe_magnetometer(const FootfallInput& in);
+  double mag_variance() const;  // of one magnetic heading, rad^2: measured, or the prior
   void fill_values(const FootfallInput& in, HdeOutput& out) const;
 
   HdeParams p_;
@@ -162,6 +167,7 @@ class HeadingDriftEliminator {
   bool have_bias_ = false;
   std::optional<double> last_output_;  // the correction we gave at the previous footfall
   double mag_calibration_ = 0.0;       // FootfallInput::mag_calibration the offset belongs to
+  MagneticNoiseEstimate mag_noise_;    // what one magnetic heading is worth, measured
 
   LegState leg_state_ = LegState::none;
   std::uint64_t leg_id_ = 0;  // id of the current leg's first stride
@@ -176,6 +182,9 @@ class HeadingDriftEliminator {
   // curve could stay within the spread tolerance (at most a curvature window).
   bool curve_cooldown_ = false;
   double cooldown_length_m_ = 0.0;
+  // Straight-path: the first stride of the run that a curve's break began (its first
+  // cooldown_length_m_ are not measured); no run while it is max().
+  std::uint64_t after_curve_run_ = std::numeric_limits<std::uint64_t>::max();
   bool suspended_ = false;
   std::size_t refusals_in_row_ = 0;  // straight-path: strides refused in a row
   std::size_t misses_in_row_ = 0;    // grid: legs off the grid or refused in a row
