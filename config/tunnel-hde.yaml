@@ -22,7 +22,7 @@ aiding:
       type: hde
       params:
         mode: straight-path
-        curvature_window_m: 60      # strides confirmed straight over this distance after them
+        curvature_window_m: 90      # strides confirmed straight over this distance after them (resolves a 1600-m bend)
         stride_sigma_deg: 2         # one stride's walked direction, 1 sigma
         drift_prior_deg_h: 80       # residual vertical-gyro drift after the start rest
         drift_walk_deg_h_sqrt_s: 4.6   # its wander: 80 deg/h bias instability, ~10-min correlation

@@ -170,9 +170,10 @@ TEST_F(AutoDeployment, OpenHallCrossedDiagonally) {
 
 // Tunnels with rails. Target: max <= 2 % of distance (the magnetometer alone: 4.8-17.6 %,
 // PDR-only up to 25-31 %). Met on these seeds since stop 26 (straight-path mode measures the
-// disturbed magnetometer against its offset; HDE's white heading noise is the gyro's alone):
-// tunnel-bend 0.33-0.82 %, tunnel 1.25-1.70 % (0.57-2.13 and 2.05-2.62 % before). Of seeds 4-8
-// the tunnel misses it on two (2.16, 3.04 %: docs/hde.md).
+// disturbed magnetometer against its offset; HDE's white heading noise is the gyro's alone).
+// Since stop 30 (the magnetic weight measured, the turn test against the confirmed drift, a
+// 90-m window): tunnel-bend 0.31-1.10 %, tunnel 0.34-1.14 %; of tunnel seeds 4-16 three miss
+// it (2.06-3.24 %: docs/hde.md).
 TEST_F(AutoDeployment, TunnelsWithBends) {
   const std::map<std::string, double> bound = {{"tunnel-bend", 2.0}, {"tunnel", 2.0}};
   for (const char* scenario : {"tunnel", "tunnel-bend"}) {

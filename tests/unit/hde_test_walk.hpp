@@ -181,7 +181,7 @@ inline pdrnav::hde::HdeParams default_params(pdrnav::hde::Mode mode = pdrnav::hd
   p.leg.max_stride_interval_s = 3.0;
   p.leg.stride_sigma_rad = 2.0 * kDeg;
   p.leg.curvature_sigmas = 3.0;
-  p.leg.curvature_window_m = 60.0;
+  p.leg.curvature_window_m = mode == pdrnav::hde::Mode::straight_path ? 90.0 : 60.0;  // as the plugin
   p.filter.drift_prior_sigma_rad_s = 80.0 * kDeg / 3600.0;
   p.filter.drift_walk_rad_s_sqrt_s = 4.6 * kDeg / 3600.0;
   p.leg.drift_walk_rad_s_sqrt_s = p.filter.drift_walk_rad_s_sqrt_s;

@@ -366,8 +366,9 @@ TEST(HdeEliminator, StraightTunnelWithDriftIsCorrected) {
   p.straight(80, 2300);
   const auto r = walk(p, pdr, host);
   EXPECT_GT(pdr.heading_error(pdr.t()) / kDeg, 20.0);
+  // From the first stretch on (a curvature window, 90 m: before it nothing is measured).
   double worst = 0.0;
-  for (std::size_t i = 0; i + 20 < r.size(); i += 20) worst = std::max(worst, std::abs(leg_error(r, i, i + 20)));
+  for (std::size_t i = 80; i + 20 < r.size(); i += 20) worst = std::max(worst, std::abs(leg_error(r, i, i + 20)));
   EXPECT_LT(worst / kDeg, 1.0);
   EXPECT_NEAR(aid.filter().drift_rad_s() / kDeg * 3600.0, -40.0, 10.0);
 }
@@ -399,8 +400,8 @@ TEST(HdeEliminator, TheCurvesLastMetresAfterItsBreakAreNotTakenForDrift) {
   // straights, a 30 deg/h drift. The bend is found once it has turned by a few degrees, and
   // the run that begins at that break may hold its last tens of metres: taken into the next
   // stretch they read as hundreds of deg/h of drift and tilt the stretch's direction. The
-  // walked direction's error over the second straight, seeds 1-16: 0.56 deg on average,
-  // 1.15 at worst; with those metres in the stretch, 1.39 and 9.32.
+  // walked direction's error over the second straight, seeds 1-16: 0.69 deg on average,
+  // 1.11 at worst; with those metres in the stretch, 1.35 and 2.84.
   double worst = 0.0, sum = 0.0;
   for (unsigned seed = 1; seed <= 16; ++seed) {
     HeadingDriftEliminator aid(default_params(Mode::straight_path));

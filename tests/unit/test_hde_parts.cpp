@@ -14,6 +14,7 @@
 
 using namespace pdrnav::hde;
 using hde_test::default_params;
+using pdrnav::hde::Mode;
 using hde_test::kDeg;
 using hde_test::wrap_pi;
 
@@ -130,6 +131,31 @@ TEST(HdeStraightLegDetector, GentleCurveIsFoundButAStraightWithKnownDriftIsNot) 
           << k;
     }
   }
+}
+
+TEST(HdeStraightLegDetector, AReferenceDriftLearntSinceTheRunBeganFindsAGentleBend) {
+  // 250 s of straight, then a 900-m radius bend (0.064 deg per metre: 270 deg/h at 1.2 m/s),
+  // a drift of 30 deg/h. Against the drift the run began with (a portal's prior, 95 deg/h,
+  // grown by its wander over the straight) the bend passes for drift; against one learnt
+  // since from strides outside the test's window (40 deg/h) it is found within 90 m of it.
+  std::mt19937 rng(6);
+  std::normal_distribution<double> n(0.0, 1.5);
+  const double prior = (95.0 * kDegH) * (95.0 * kDegH), learnt = (40.0 * kDegH) * (40.0 * kDegH);
+  auto bend_found_after = [&](bool reference) {
+    StraightLegDetector d(default_params(Mode::straight_path).leg);
+    double t = 0, dir = 0;
+    for (int k = 0; k < 300; ++k) {
+      t += 1.1;
+      if (k >= 230) dir += 1.3 * 0.064;  // deg per stride
+      const double drift = 30.0 * kDegH * t / kDeg;
+      if (d.add(t, (dir + drift + n(rng)) * kDeg, 1.3, 1.1, false, -30.0 * kDegH, prior) == LegBreak::curve)
+        return k - 230;
+      if (reference) d.update_reference_drift(-30.0 * kDegH, learnt);
+    }
+    return 1000;
+  };
+  EXPECT_GT(bend_found_after(false), 70);  // not within 90 m of the bend
+  EXPECT_LT(bend_found_after(true), 70);
 }
 
 TEST(HdeStraightLegDetector, BendStartFindsWhereAStraightBeginsToBend) {

@@ -96,10 +96,15 @@ hde::HdeParams read_params(const Host& h) {
   p.first_leg_m = bounded(h, "first_leg_m", 30.0, 0.0, 10000.0);
   // Inactive usually means outdoors, where straight legs follow streets, not this building.
   p.learn_in_shadow = h.boolean("learn_in_shadow", false);
-  // 60 m of strides resolve a 1000-m-radius bend (0.057 deg/m) at 3 sigma of the fit alone
-  // (slope error 2 deg * sqrt(12 L) / W^1.5 with L = 1.3 m strides); also how far behind the
-  // live filter the confirmed one measures, and the longest wait after a curve.
-  p.leg.curvature_window_m = bounded(h, "curvature_window_m", 60.0, 1.0, 10000.0);
+  // The turn test fits the walked direction over this trailing distance (slope error
+  // 2 deg * sqrt(12 L) / W^1.5 with L = 1.3 m strides); also how far behind the live filter the
+  // confirmed one measures, and the longest wait after a curve. Buildings: 60 m, a long
+  // corridor, resolves a 1000-m-radius bend on the fit alone. Tunnels (straight-path): their
+  // bends are gentle (rail and road tunnels curve at 300-3000 m radius), and against a drift
+  // known to ~40 deg/h the 60-m fit resolves only ~900 m at 3 sigma: gentler bends were taken
+  // for drift and flattened (stop 30: a 900-m bend, 25 deg lost). 90 m resolves ~1600 m.
+  p.leg.curvature_window_m =
+      bounded(h, "curvature_window_m", p.mode == hde::Mode::straight_path ? 90.0 : 60.0, 1.0, 10000.0);
   // A run turns beyond what the drift explains when its trend is 3 sigma off (fit and drift).
   p.leg.curvature_sigmas = bounded(h, "curvature_sigmas", 3.0, 1.0, 100.0);
   // The residual vertical-gyro drift after the PDR's start rest: MEMS bias instability of

@@ -195,6 +195,11 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
   } else {
     straight_path_step(in, out, brk);
     observe_magnetometer(in);
+    // The next turn test against a drift no stride of its window has told: the confirmed
+    // filter's while a stretch is held (it measures a stride only a window after it), else
+    // the filter's, which no stride measures between stretches.
+    const DriftFilter& ref = filter_.has_leg() ? confirmed_ : filter_;
+    detector_.update_reference_drift(ref.drift_rad_s(), ref.drift_variance());
   }
 
   if (out.has_correction) {
@@ -426,12 +431,11 @@ void HeadingDriftEliminator::straight_path_step(const FootfallInput& in, HdeOutp
         brk == LegBreak::curve ? "curve: stretch ended" : std::string("stretch ended (") + to_string(brk) + ")";
   }
   // A stretch is a run that has stayed straight over a whole curvature window (a bend looks
-  // straight over a few strides). The run that follows a curve's break may begin on more of
-  // the curve: the break came when the fitted turn got significant, not where the curve
-  // ends, and up to spread/k of it (cooldown_length_m_) can pass as straight. Those strides
-  // would enter the stretch as a drift of the curve's rate (tunnel seed 8: the last 26 m of a
-  // 400-m bend, 3.5 deg, read as -55 deg/h of drift and a heading 4 deg off). So that run's
-  // stretch leaves them out and starts a curvature window beyond them.
+  // straight over a few strides). The run that follows a bend's break may begin on more of
+  // the bend: the break came when the fitted turn got significant, not where the bend ends,
+  // and up to spread/k of it (cooldown_length_m_) can pass as straight. Those strides would
+  // enter the stretch as drift (tunnel seed 8: the last 26 m of a 400-m bend, 3.5 deg, read
+  // as -55 deg/h of drift and a heading 4 deg off). So that run's stretch leaves them out.
   const auto& run = detector_.run();
   const double skip_m = !run.empty() && run.front().id == after_curve_run_ ? cooldown_length_m_ : 0.0;
   if (detector_.straight() && run.back().distance_m >= std::max(skip_m, p_.leg.curvature_window_m)) {

@@ -67,6 +67,7 @@ LegBreak StraightLegDetector::add(double t, double direction, double length, dou
     run_.push_back(s);
     run_drift_ = drift;
     run_drift_variance_ = drift_variance;
+    run_drift_t_ = t;
     return why;
   }
   s.direction_rad = run_.back().direction_rad + wrap_pi(direction - run_.back().direction_rad);
@@ -78,6 +79,7 @@ LegBreak StraightLegDetector::add(double t, double direction, double length, dou
     run_.back().distance_m = run_.back().length_m;
     run_drift_ = drift;
     run_drift_variance_ = drift_variance;
+    run_drift_t_ = t;
     return why;
   }
   if (curved()) {
@@ -86,9 +88,17 @@ LegBreak StraightLegDetector::add(double t, double direction, double length, dou
     run_.back().distance_m = run_.back().length_m;
     run_drift_ = drift;
     run_drift_variance_ = drift_variance;
+    run_drift_t_ = t;
   }
   if (why == LegBreak::none) ended_.clear();
   return why;
+}
+
+void StraightLegDetector::update_reference_drift(double drift, double variance) {
+  if (run_.empty() || !std::isfinite(drift) || !(variance >= 0.0)) return;
+  run_drift_ = drift;
+  run_drift_variance_ = variance;
+  run_drift_t_ = run_.back().t_s;
 }
 
 bool StraightLegDetector::window_spread_ok() const {
@@ -133,7 +143,7 @@ bool StraightLegDetector::curved() {
     rss += r * r;
   }
   const double sigma = std::max(p_.stride_sigma_rad, std::sqrt(rss / static_cast<double>(n - 2)));
-  const double walk = p_.drift_walk_rad_s_sqrt_s * p_.drift_walk_rad_s_sqrt_s * (run_.back().t_s - run_.front().t_s);
+  const double walk = p_.drift_walk_rad_s_sqrt_s * p_.drift_walk_rad_s_sqrt_s * std::max(0.0, run_.back().t_s - run_drift_t_);
   const double se = std::sqrt(sigma * sigma / stt + std::max(0.0, run_drift_variance_) + walk);
   const double excess = trend + run_drift_;
   const double speed = span_s / span_t;

@@ -58,6 +58,12 @@ class StraightLegDetector {
   LegBreak add(double t_s, double direction_rad, double length_m, double dt_s, bool rest, double drift_rad_s,
                double drift_variance);
   void reset() { run_.clear(); }
+  // From now on the turn test measures the trend against this drift (rad/s) and variance,
+  // which already hold the drift's wander up to now, instead of the run's first stride's:
+  // for a caller whose drift comes from strides outside the test's window (straight-path
+  // mode's confirmed filter), so that a long run's test does not keep the uncertainty of
+  // its start (a tunnel portal's prior: 95 deg/h, enough to hide a 900-m bend).
+  void update_reference_drift(double drift_rad_s, double drift_variance);
 
   const StraightLegParams& params() const { return p_; }
   const std::deque<LegStride>& run() const { return run_; }
@@ -77,8 +83,9 @@ class StraightLegDetector {
   std::deque<LegStride> run_;
   std::deque<LegStride> ended_;
   std::uint64_t next_id_ = 0;
-  double run_drift_ = 0.0;  // drift estimate when the run began
+  double run_drift_ = 0.0;  // drift estimate when the run began (or the caller's reference)
   double run_drift_variance_ = 0.0;
+  double run_drift_t_ = 0.0;  // when it held: the drift wanders from then on
   double curvature_;
   double curvature_se_;
 };

@@ -1,0 +1,26 @@
+# Scenario "tunnel-gentle": the tunnel scenario (tunnel.yaml) with its two long bends eased to
+# 900 and 1000 m radius, as road and rail tunnels often curve. A bend that gentle turns at
+# 250-300 deg/h of walking, a rate a drifting gyro can reach, so straight-path HDE can take it
+# for drift and flatten it (docs/hde.md, stop 30). The second bend follows a 30-s stop.
+# Schema: see short.yaml's header and docs/simulator.md.
+name: tunnel-gentle
+seed: 1
+site: {lat_deg: 47.3769, lon_deg: 8.5417, alt_m: 420, date: 2025-08-16}
+start_heading_deg: 80
+# The same boot sensor on every walk: a calibration saved on one walk fits the next.
+magnetometer: {sensor_seed: 7}
+segments:
+  - {type: circle, radius_m: 3, turns: 2, direction: right, speed_mps: 1.0, context: outdoor}
+  - {type: stop, duration_s: 5}
+  - {type: straight, length_m: 60, heading_deg: 80}
+  - {type: straight, length_m: 300, climb_m: 4, context: tunnel}
+  - {type: arc, radius_m: 900, angle_deg: 25, climb_m: 2}
+  - {type: straight, length_m: 250, climb_m: 3}
+  - {type: stop, duration_s: 30}
+  - {type: arc, radius_m: 1000, angle_deg: -20, climb_m: 2}
+  - {type: straight, length_m: 250, speed_mps: 1.6}
+  - {type: arc, radius_m: 300, angle_deg: 15}
+  - {type: straight, length_m: 40, context: outdoor}
+anomalies:
+  - {type: rail, name: rails and traction return, context: tunnel, lateral_m: 1.8, height_m: -0.3,
+     amplitude_uT: 6, wavelength_m: 35, decay_m: 2.0, current_A: 20, seed: 3}
