@@ -14,7 +14,6 @@
 
 using namespace pdrnav::hde;
 using hde_test::default_params;
-using pdrnav::hde::Mode;
 using hde_test::kDeg;
 using hde_test::wrap_pi;
 
@@ -237,8 +236,8 @@ TEST(HdeMagneticNoiseEstimate, WhiteReadingsAreWorthTheirOwnScatter) {
 TEST(HdeMagneticNoiseEstimate, APeriodicPatternAveragesOutWithinAPeriod) {
   // The simulated rails: +-8 deg, 27 strides (35 m) a period, 1 deg of noise. A bend's mean
   // of such readings is good to a fraction of a degree, but batches shorter than a period
-  // (12 strides) do not cancel, and the largest scale counts: worth ~14 deg a reading, three
-  // times the prior's weight (40 deg), never less than the readings' own scatter (5.7 deg).
+  // (12 strides) do not cancel, and the largest scale counts: ~14 deg a reading, a third of the
+  // prior's 40 deg (eight times its weight), never less than the readings' own scatter (5.7).
   std::mt19937 rng(4);
   std::normal_distribution<double> n(0.0, 1.0 * kDeg);
   const double v = measured_variance(
