@@ -460,11 +460,11 @@ double tunnel_after_bend_error_deg(Magnetometer m, unsigned seed) {
 TEST(HdeEliminator, AMagneticHeadingCarriesTheHeadingThroughABend) {
   // Straight-path mode alone carries the drift of the stretch before the bend through it, and
   // the stretch after starts from what that gathered (90 deg/h over the bend's 230 s, partly
-  // learnt back: 1.3-3.7 deg left here). The disturbed magnetometer's offset, learnt on the
+  // learnt back: 1.2-3.3 deg left here). The disturbed magnetometer's offset, learnt on the
   // first stretch, tells how far the heading turned in the bend. At the prior's weight (40 deg
   // a reading: the rails' pattern trusted to average out only over hundreds of strides) that
-  // leaves 0.6-1.8 deg; weighed as the first stretch measured the pattern (it averages out
-  // within its 35 m), 0.1-0.6 deg.
+  // leaves 0.4-1.9 deg; weighed as the first stretch measured the pattern (it averages out
+  // within its 35 m), 0.3-0.5 deg.
   double sum[3] = {0.0, 0.0, 0.0};
   for (unsigned seed : {1u, 2u, 3u}) {
     const double alone = tunnel_after_bend_error_deg(Magnetometer::none, seed);
