@@ -61,19 +61,20 @@ WalkErrors drifting(double drift_deg_h, unsigned seed) {
   return e;
 }
 
-// A tunnel: a straight at 80 deg, a bend of 300 m radius through 40 deg (209 m, 0.19 deg per
-// metre), a straight at 120 deg; where the bend and the second straight begin.
+// A tunnel: a straight at 80 deg, a bend (300 m radius through 40 deg unless told: 209 m,
+// 0.19 deg per metre), a straight at 80 deg + the bend's angle; where the bend and the second
+// straight begin.
 struct BendTunnel {
   Path path;
   std::size_t bend = 0, after = 0;
 };
-BendTunnel bend_tunnel(double before_m, double after_m) {
+BendTunnel bend_tunnel(double before_m, double after_m, double radius_m = 300, double angle_deg = 40) {
   BendTunnel t;
   t.path.straight(80, before_m);
   t.bend = t.path.dirs.size();
-  t.path.arc(80, 300, 40);
+  t.path.arc(80, radius_m, angle_deg);
   t.after = t.path.dirs.size();
-  t.path.straight(120, after_m);
+  t.path.straight(80 + angle_deg, after_m);
   return t;
 }
 }  // namespace
@@ -407,13 +408,9 @@ TEST(HdeEliminator, TheCurvesLastMetresAfterItsBreakAreNotTakenForDrift) {
     HeadingDriftEliminator aid(default_params(Mode::straight_path));
     Host host(aid);
     Pdr pdr(drifting(30.0, seed));
-    Path p;
-    p.straight(80, 300);
-    p.arc(80, 600, 20);
-    const std::size_t after = p.dirs.size();
-    p.straight(100, 300);
-    const auto r = walk(p, pdr, host);
-    const double e = std::abs(leg_error(r, after + 60, r.size())) / kDeg;
+    const BendTunnel t = bend_tunnel(300, 300, 600, 20);
+    const auto r = walk(t.path, pdr, host);
+    const double e = std::abs(leg_error(r, t.after + 60, r.size())) / kDeg;
     worst = std::max(worst, e);
     sum += e;
   }

@@ -544,12 +544,8 @@ void HeadingDriftEliminator::observe_magnetometer(const FootfallInput& in) {
   const double r = mag_variance();
   // While a stretch holds the heading, the live filter's residual is the structure's field:
   // what the weight is measured from (magnetic_noise_estimate.hpp).
-  if (p_.mag_sigma_measured && filter_.has_leg() && filter_.has_offset()) {
-    const double nu = filter_.offset_innovation(z);
-    if (nu * nu <= sq(p_.gate_sigmas) * filter_.offset_innovation_variance(r)) mag_noise_.add(nu);
-  } else {
-    mag_noise_.break_run();
-  }
+  const bool measure_noise = p_.mag_sigma_measured && filter_.has_leg() && filter_.has_offset();
+  if (!measure_noise) mag_noise_.break_run();
   for (DriftFilter* f : {&filter_, &confirmed_}) {
     if (f == &confirmed_ && !filter_.has_leg()) continue;
     if (!f->has_offset()) {
@@ -559,7 +555,9 @@ void HeadingDriftEliminator::observe_magnetometer(const FootfallInput& in) {
     const double nu = f->offset_innovation(z);
     const bool refused = nu * nu > sq(p_.gate_sigmas) * f->offset_innovation_variance(r);
     if (!refused) f->observe_offset(z, r);
-    if (f == &filter_) ++(refused ? stats_.mag_refused : stats_.mag_used);
+    if (f != &filter_) continue;
+    ++(refused ? stats_.mag_refused : stats_.mag_used);
+    if (measure_noise && !refused) mag_noise_.add(nu);
   }
 }
 

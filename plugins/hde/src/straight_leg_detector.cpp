@@ -65,9 +65,7 @@ LegBreak StraightLegDetector::add(double t, double direction, double length, dou
     s.direction_rad = direction;
     s.distance_m = length;
     run_.push_back(s);
-    run_drift_ = drift;
-    run_drift_variance_ = drift_variance;
-    run_drift_t_ = t;
+    set_reference_drift(drift, drift_variance, t);
     return why;
   }
   s.direction_rad = run_.back().direction_rad + wrap_pi(direction - run_.back().direction_rad);
@@ -77,18 +75,14 @@ LegBreak StraightLegDetector::add(double t, double direction, double length, dou
     why = broke(LegBreak::turn);
     run_.erase(run_.begin(), run_.end() - 1);
     run_.back().distance_m = run_.back().length_m;
-    run_drift_ = drift;
-    run_drift_variance_ = drift_variance;
-    run_drift_t_ = t;
+    set_reference_drift(drift, drift_variance, t);
     return why;
   }
   if (curved()) {
     why = broke(LegBreak::curve);
     run_.erase(run_.begin(), run_.end() - 1);
     run_.back().distance_m = run_.back().length_m;
-    run_drift_ = drift;
-    run_drift_variance_ = drift_variance;
-    run_drift_t_ = t;
+    set_reference_drift(drift, drift_variance, t);
   }
   if (why == LegBreak::none) ended_.clear();
   return why;
@@ -96,9 +90,13 @@ LegBreak StraightLegDetector::add(double t, double direction, double length, dou
 
 void StraightLegDetector::update_reference_drift(double drift, double variance) {
   if (run_.empty() || !std::isfinite(drift) || !(variance >= 0.0)) return;
+  set_reference_drift(drift, variance, run_.back().t_s);
+}
+
+void StraightLegDetector::set_reference_drift(double drift, double variance, double t) {
   run_drift_ = drift;
   run_drift_variance_ = variance;
-  run_drift_t_ = run_.back().t_s;
+  run_drift_t_ = t;
 }
 
 bool StraightLegDetector::window_spread_ok() const {

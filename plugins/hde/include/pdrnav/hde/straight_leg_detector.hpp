@@ -78,6 +78,7 @@ class StraightLegDetector {
 
  private:
   bool window_spread_ok() const;
+  void set_reference_drift(double drift_rad_s, double drift_variance, double t_s);
   bool curved();
   StraightLegParams p_;
   std::deque<LegStride> run_;
