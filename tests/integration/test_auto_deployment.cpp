@@ -12,6 +12,7 @@
 #include <iterator>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "cli_runner.hpp"
 #include "pdrnav/eval/track_file.hpp"
@@ -172,13 +173,16 @@ TEST_F(AutoDeployment, OpenHallCrossedDiagonally) {
 // PDR-only up to 25-31 %). Met on these seeds since stop 26 (straight-path mode measures the
 // disturbed magnetometer against its offset; HDE's white heading noise is the gyro's alone).
 // Since stop 30 (the magnetic weight measured, the turn test against the confirmed drift, a
-// 90-m window): tunnel-bend 0.31-1.10 %, tunnel 0.34-1.14 %; of tunnel seeds 4-16 three miss
-// it (2.06-3.24 %: docs/hde.md).
+// 90-m window): tunnel-bend 0.31-1.10 %, tunnel 0.34-1.14 %; of tunnel seeds 4-16 three missed
+// it (11, 13, 14: 2.06-3.24 %). Since stop 31 (the stretch through the portal measured from
+// the last clean fix, the magnetic weight from overlapping batches) every tunnel seed 1-16 is
+// within it (0.21-1.81 %): seeds 11 and 13, the worst two before, are run here too.
 TEST_F(AutoDeployment, TunnelsWithBends) {
   const std::map<std::string, double> bound = {{"tunnel-bend", 2.0}, {"tunnel", 2.0}};
+  const std::map<std::string, std::vector<int>> seeds = {{"tunnel", {1, 2, 3, 11, 13}}, {"tunnel-bend", {1, 2, 3}}};
   for (const char* scenario : {"tunnel", "tunnel-bend"}) {
     calibrate_on_a_previous_walk(scenario);
-    for (int seed : {1, 2, 3}) {
+    for (int seed : seeds.at(scenario)) {
       const std::string sim = simulate(scenario, seed);
       warm_start();
       const std::string a = run(sim, "auto.yaml", "auto");

@@ -480,6 +480,67 @@ TEST(HdeEliminator, AMagneticHeadingCarriesTheHeadingThroughABend) {
   EXPECT_LT(sum[2], 0.6 * sum[1]);
 }
 
+namespace {
+// A walk into a tunnel along one straight: 60 m outside, where the host's heading is absolute
+// and good to 0.4 deg, then 23 m (20 s) past the portal, where the host coasts on a drift it
+// got wrong by 250 deg/h (1.4 deg gained), before the context switches and straight-path mode
+// is seeded with that heading; 400 m more of the straight. The PDR drifts 150 deg/h. The
+// walked direction's error (deg) over the straight's last 200 m.
+double portal_stretch_error_deg(bool from_last_fix, unsigned seed) {
+  auto params = default_params(Mode::straight_path);
+  params.stretch_from_last_fix = from_last_fix;
+  HeadingDriftEliminator aid(params);
+  aid.set_active(false);
+  Pdr pdr(drifting(150.0, seed));
+  Path p;
+  p.straight(80, 484);
+  const std::size_t portal = 46, handover = 64;
+  const double clean_variance = (0.4 * kDeg) * (0.4 * kDeg);
+  double coast_t = 0.0;
+  for (std::size_t i = 0; i < handover; ++i) {
+    FootfallInput in = pdr.footfall(p.dirs[i]);
+    if (i == portal) coast_t = in.t_s;
+    const double host_error = i < portal ? 0.0 : 250.0 * kDeg / 3600.0 * (in.t_s - coast_t);
+    in.fused_heading_rad = wrap_two_pi(in.pdr_heading_rad - pdr.heading_error(in.t_s) + host_error);
+    in.fused_heading_variance_rad2 =
+        clean_variance + (i < portal ? 0.0 : std::pow(80.0 * kDeg / 3600.0 * (in.t_s - coast_t), 2));
+    in.fused_absolute = true;
+    aid.on_footfall(in);
+  }
+  FootfallInput in = pdr.footfall(p.dirs[handover]);
+  const double host_error = 250.0 * kDeg / 3600.0 * (in.t_s - coast_t);
+  Host host(aid);
+  host.set_absolute(true);
+  host.set_correction(wrap_pi(-pdr.heading_error(in.t_s) + host_error));
+  aid.seed(wrap_two_pi(in.pdr_heading_rad + host.correction()),
+           clean_variance + std::pow(80.0 * kDeg / 3600.0 * (in.t_s - coast_t), 2));
+  aid.set_active(true);
+  std::vector<FootfallRecord> r;
+  r.push_back(host.step(in, p.dirs[handover]));
+  for (std::size_t i = handover + 1; i < p.dirs.size(); ++i) r.push_back(host.step(pdr.footfall(p.dirs[i]), p.dirs[i]));
+  return leg_error(r, r.size() - 154, r.size()) / kDeg;
+}
+}  // namespace
+
+TEST(HdeEliminator, AStretchUnderWayAtTheHandoverStartsFromTheLastFix) {
+  // Seeded at the handover, the stretch holds what the host gained while it coasted (1.4 deg)
+  // as an offset that no stride can see; measured from the host's last clean fix on the same
+  // straight, the strides since then tell the drift that made it. Seeds 1-8: 0.15 deg on
+  // average against 1.77.
+  double sum_seeded = 0.0, sum_fix = 0.0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    const double seeded = std::abs(portal_stretch_error_deg(false, seed));
+    const double fix = std::abs(portal_stretch_error_deg(true, seed));
+    EXPECT_LT(fix, 1.0) << "seed " << seed;
+    sum_seeded += seeded;
+    sum_fix += fix;
+  }
+  std::printf("[ figures  ] after the portal: %.2f deg on average from the last fix, %.2f seeded at the handover\n",
+              sum_fix / 8.0, sum_seeded / 8.0);
+  EXPECT_GT(sum_seeded / 8.0, 1.0);
+  EXPECT_LT(sum_fix, 0.5 * sum_seeded);
+}
+
 TEST(HdeEliminator, ShadowFollowsTheHostAndActivationDoesNotJump) {
   HeadingDriftEliminator aid(default_params());
   aid.set_active(false);

@@ -246,6 +246,23 @@ TEST(HdeMagneticNoiseEstimate, APeriodicPatternAveragesOutWithinAPeriod) {
   EXPECT_LT(std::sqrt(v) / kDeg, 20.0);
 }
 
+TEST(HdeMagneticNoiseEstimate, APeriodicPatternWeighsTheSameWhereverTheReadingsBegin) {
+  // The rails of the simulated tunnels: +-8 deg, 35 m a period, 24 strides of 1.48 m. Twice
+  // the smallest batch: with disjoint batches the 12-stride means alternated by up to +-5
+  // deg, or hardly at all, depending on the phase at which the first batch began: 5.7 to 17.9
+  // deg a reading over the phases below, for the same tunnel. Every window counting
+  // (overlapping batch means), 12.5 to 12.6.
+  double lo = 1e9, hi = 0.0;
+  for (int phase = 0; phase < 24; phase += 2) {
+    const double v = measured_variance(
+        300, [&](std::size_t i) { return 8.0 * kDeg * std::sin(2.0 * std::numbers::pi * (i + phase) / 24.0); });
+    lo = std::min(lo, std::sqrt(v) / kDeg);
+    hi = std::max(hi, std::sqrt(v) / kDeg);
+  }
+  std::printf("[ figures  ] a reading is worth %.1f to %.1f deg over the phases\n", lo, hi);
+  EXPECT_LT(hi / lo, 1.1);
+}
+
 TEST(HdeMagneticNoiseEstimate, AFieldCorrelatedOverManyStridesWeighsLittle) {
   // Welds and joints: a first-order Gauss-Markov pattern, 8 deg, correlated over 20 strides.
   // As white noise a reading is worth 8 sqrt((1 + a) / (1 - a)) = 50 deg; the largest batches

@@ -35,6 +35,7 @@ HeadingDriftEliminator::HeadingDriftEliminator(const HdeParams& p)
     : p_(p),
       filter_(p.filter),
       confirmed_(p.filter),
+      anchor_(p.filter),
       detector_(p.leg),
       grid_(DominantDirectionsParams{p.grid_rad, p.max_leg_error_rad, p.learn_legs, 8}) {}
 
@@ -50,7 +51,9 @@ void HeadingDriftEliminator::set_active(bool active) {
   confirmed_.forget_offset();
   mag_noise_.reset();
   reset_leg();
-  detector_.reset();
+  // Straight-path mode keeps the run (PDR-frame strides, whoever steers): it may carry into
+  // the activation (anchor_), and the seed restarts the detector when it does not.
+  if (p_.mode == Mode::grid) detector_.reset();
   leg_fit_id_.reset();  // its leg went with the detector's run
   last_output_.reset();
   if (!active) pending_seed_.reset();
@@ -150,9 +153,10 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
   const double direction = std::atan2(in.step_east_m, in.step_north_m);
   const double length = std::hypot(in.step_east_m, in.step_north_m);
   const double q_offset = sq(p_.mag_offset_walk_rad_sqrt_m) * length;
-  for (DriftFilter* f : {&filter_, &confirmed_, &leg_fit_}) {
+  for (DriftFilter* f : {&filter_, &confirmed_, &leg_fit_, &anchor_}) {
     if (f == &confirmed_ && !filter_.has_leg()) continue;
     if (f == &leg_fit_ && !leg_fit_id_) continue;
+    if (f == &anchor_ && !anchor_run_) continue;
     f->predict(in.dt_s, q, q_offset);
     f->shift_drift(dd);
     // The PDR corrected its own past while the walker stood: the fused heading must not jump.
@@ -171,6 +175,7 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
       if (brk != LegBreak::none) end_leg(brk, in.t_s);  // a curve's leg is withdrawn
       offer_for_learning(in);
     }
+    if (p_.mode == Mode::straight_path) update_anchor(in);
     out.state = HdeState::shadow;
     out.status = "shadow: following the host";
     last_output_.reset();
@@ -178,10 +183,13 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
     return out;
   }
   if (pending_seed_) {
-    filter_.follow(wrap_pi(pending_seed_->first - in.pdr_heading_rad), pending_seed_->second);
+    if (!carry_run_at_activation()) {
+      filter_.follow(wrap_pi(pending_seed_->first - in.pdr_heading_rad), pending_seed_->second);
+      reset_leg();
+      detector_.reset();
+    }
     pending_seed_.reset();
-    reset_leg();
-    detector_.reset();
+    anchor_run_.reset();
   } else if (overridden) {
     follow_host(in);
     reset_leg();
@@ -211,6 +219,40 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
   }
   fill_values(in, out);
   return out;
+}
+
+// Straight-path, inactive: the anchor is the footfall of the run where the host's absolute
+// heading had its smallest variance, the latest of those within 1 % of it: every footfall while
+// the host's fixes hold its variance level (a clean magnetometer), none once it coasts and the
+// variance grows. Not our own prediction of it: a coasting host predicts from the same gyros,
+// only with its own drift model, and may be surer of it than it should be (the magnetometer's
+// filter lets its bias wander by 0.36 deg/h per sqrt(s), a tunnel's drift moved by 100 deg/h).
+void HeadingDriftEliminator::update_anchor(const FootfallInput& in) {
+  const auto& run = detector_.run();
+  if (!p_.stretch_from_last_fix || run.empty()) {
+    anchor_run_.reset();
+    return;
+  }
+  if (anchor_run_ && *anchor_run_ != run.front().id) anchor_run_.reset();
+  if (!in.fused_absolute) return;
+  if (anchor_run_ && in.fused_heading_variance_rad2 > 1.01 * anchor_host_variance_) return;
+  anchor_ = filter_;  // it follows the host at this footfall
+  anchor_run_ = run.front().id;
+  anchor_host_variance_ = in.fused_heading_variance_rad2;
+}
+
+// At a seed: start from the anchor if the run it belongs to is still under way. Its strides,
+// all of them, are then measured as the stretch's once the run is long enough, exactly as if
+// the mode had been active from the anchor on; the magnetometer's offset starts from here.
+bool HeadingDriftEliminator::carry_run_at_activation() {
+  const auto& run = detector_.run();
+  if (p_.mode != Mode::straight_path || !anchor_run_ || run.empty() || *anchor_run_ != run.front().id) return false;
+  filter_ = anchor_;
+  filter_.forget_offset();
+  reset_leg();
+  next_live_ = next_confirmed_ = run.front().id;
+  last_event_ = "straight run carried from the last absolute heading";
+  return true;
 }
 
 void HeadingDriftEliminator::update_grid_reference(const FootfallInput& in) {
@@ -553,11 +595,18 @@ void HeadingDriftEliminator::observe_magnetometer(const FootfallInput& in) {
       continue;
     }
     const double nu = f->offset_innovation(z);
+    const double b = f->offset_rad();
     const bool refused = nu * nu > sq(p_.gate_sigmas) * f->offset_innovation_variance(r);
     if (!refused) f->observe_offset(z, r);
     if (f != &filter_) continue;
     ++(refused ? stats_.mag_refused : stats_.mag_used);
-    if (measure_noise && !refused) mag_noise_.add(nu);
+    if (measure_noise && !refused) {
+      // The reading against the held heading alone, z - c (less a fixed reference), not the
+      // innovation z - c - b: b is still being learnt from these same readings, and how it
+      // moves while it converges is the filter's, not the structure's.
+      if (mag_noise_.readings() == 0) mag_noise_reference_ = b;
+      mag_noise_.add(wrap_pi(nu + b - mag_noise_reference_));
+    }
   }
 }
 

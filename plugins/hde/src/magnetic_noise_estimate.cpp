@@ -10,25 +10,29 @@ void MagneticNoiseEstimate::add(double r) {
   sum2_ += r * r;
   for (std::size_t i = 0; i < scales_.size(); ++i) {
     Scale& s = scales_[i];
-    s.batch_sum += r;
-    if (++s.batch_n < kBatchSizes[i]) continue;
-    const double m = s.batch_sum / static_cast<double>(s.batch_n);
+    const std::size_t b = kBatchSizes[i];
+    s.window_sum += r;
+    if (run_n_ >= b) s.window_sum -= recent_[(run_n_ - b) % kLargestBatch];  // it leaves the window
+    if (run_n_ + 1 < b) continue;
+    const double m = s.window_sum / static_cast<double>(b);
     s.means_sum += m;
     s.means_sum2 += m * m;
-    ++s.batches;
-    s.batch_sum = 0.0;
-    s.batch_n = 0;
+    ++s.windows;
   }
+  recent_[run_n_ % kLargestBatch] = r;
+  ++run_n_;
 }
 
 void MagneticNoiseEstimate::break_run() {
-  for (Scale& s : scales_) {
-    s.batch_sum = 0.0;
-    s.batch_n = 0;
-  }
+  run_n_ = 0;
+  for (Scale& s : scales_) s.window_sum = 0.0;
 }
 
-bool MagneticNoiseEstimate::ready() const { return scales_[1].batches >= kMinBatches; }
+bool MagneticNoiseEstimate::counts(const Scale& s, std::size_t batch) {
+  return s.windows >= (kMinBatches - 1) * batch + 1;
+}
+
+bool MagneticNoiseEstimate::ready() const { return counts(scales_[1], kBatchSizes[1]); }
 
 double MagneticNoiseEstimate::variance_rad2() const {
   if (n_ < 2) return 0.0;
@@ -36,8 +40,8 @@ double MagneticNoiseEstimate::variance_rad2() const {
   double v = std::max(0.0, (sum2_ - sum_ * sum_ / n) / (n - 1.0));  // the readings' own scatter
   for (std::size_t i = 0; i < scales_.size(); ++i) {
     const Scale& s = scales_[i];
-    if (s.batches < kMinBatches) continue;
-    const double k = static_cast<double>(s.batches);
+    if (!counts(s, kBatchSizes[i])) continue;
+    const double k = static_cast<double>(s.windows);
     const double var_means = std::max(0.0, (s.means_sum2 - s.means_sum * s.means_sum / k) / (k - 1.0));
     v = std::max(v, static_cast<double>(kBatchSizes[i]) * var_means);
   }

@@ -64,6 +64,10 @@ struct HdeParams {
   // ... until the walk has measured it on its stretches (MagneticNoiseEstimate), if true.
   bool mag_sigma_measured = true;
   double mag_offset_walk_rad_sqrt_m = 0.0;  // random walk of b per sqrt(metre walked)
+  // Straight-path mode: a straight run that is under way when the mode is activated (the walk
+  // into a tunnel's portal) keeps its strides, measured from the footfall of the run where the
+  // host's absolute heading was best known, not from the activation (see anchor_).
+  bool stretch_from_last_fix = true;
   StraightLegParams leg;
   DriftFilterParams filter;
 };
@@ -138,6 +142,8 @@ class HeadingDriftEliminator {
   void update_grid_reference(const FootfallInput& in);
   void offer_for_learning(const FootfallInput& in);
   void observe_magnetometer(const FootfallInput& in);
+  void update_anchor(const FootfallInput& in);
+  bool carry_run_at_activation();
   double mag_variance() const;  // of one magnetic heading, rad^2: measured, or the prior
   void fill_values(const FootfallInput& in, HdeOutput& out) const;
 
@@ -154,6 +160,14 @@ class HeadingDriftEliminator {
   DriftFilter leg_fit_;
   std::optional<std::uint64_t> leg_fit_id_;  // first stride of the leg it fits
   std::uint64_t leg_fit_next_ = 0;           // first stride id it has not measured
+  // Straight-path, inactive: the host-following filter as it was at the footfall of the current
+  // run where the host's heading was absolute and best known (the magnetometer's last fix
+  // before a portal), predicted since without a stride. Activated during that run, the filter
+  // starts from it, so the run's strides fit the drift since that fix, where a seed taken at
+  // the activation would hold what the host's coasting gained since then as a fixed offset.
+  DriftFilter anchor_;
+  std::optional<std::uint64_t> anchor_run_;  // first stride of the run it belongs to
+  double anchor_host_variance_ = 0.0;        // the host's heading variance there
   StraightLegDetector detector_;
   DominantDirections grid_;
   HdeStatistics stats_;
@@ -168,6 +182,7 @@ class HeadingDriftEliminator {
   std::optional<double> last_output_;  // the correction we gave at the previous footfall
   double mag_calibration_ = 0.0;       // FootfallInput::mag_calibration the offset belongs to
   MagneticNoiseEstimate mag_noise_;    // what one magnetic heading is worth, measured
+  double mag_noise_reference_ = 0.0;   // the offset when it began: its residuals are z - c - this
 
   LegState leg_state_ = LegState::none;
   std::uint64_t leg_id_ = 0;  // id of the current leg's first stride
