@@ -481,14 +481,14 @@ TEST(HdeEliminator, AMagneticHeadingCarriesTheHeadingThroughABend) {
 }
 
 namespace {
-// A walk into a tunnel along one straight: 60 m outside, where the host's heading is absolute
-// and good to 0.4 deg, then 23 m (20 s) past the portal, where the host coasts on a drift it
-// got wrong by 250 deg/h (1.4 deg gained), before the context switches and straight-path mode
-// is seeded with that heading; 400 m more of the straight. The PDR drifts 150 deg/h. The
-// walked direction's error (deg) over the straight's last 200 m.
-double portal_stretch_error_deg(bool from_last_fix, unsigned seed) {
-  auto params = default_params(Mode::straight_path);
-  params.stretch_from_last_fix = from_last_fix;
+// A walk in along one straight: 60 m outside, where the host's heading is absolute and good
+// to 0.4 deg, then 23 m (20 s) past the portal (or the door), where the host coasts on a drift
+// it got wrong by 250 deg/h (1.4 deg gained), before the context switches and HDE is seeded
+// with that heading; 400 m more of the straight. The PDR drifts 150 deg/h. The walked
+// direction's error (deg) over the straight's last 200 m.
+double walk_in_error_deg(Mode mode, bool from_last_fix, unsigned seed) {
+  auto params = default_params(mode);
+  params.run_from_last_fix = from_last_fix;
   HeadingDriftEliminator aid(params);
   aid.set_active(false);
   Pdr pdr(drifting(150.0, seed));
@@ -529,8 +529,8 @@ TEST(HdeEliminator, AStretchUnderWayAtTheHandoverStartsFromTheLastFix) {
   // average against 1.77.
   double sum_seeded = 0.0, sum_fix = 0.0;
   for (unsigned seed = 1; seed <= 8; ++seed) {
-    const double seeded = std::abs(portal_stretch_error_deg(false, seed));
-    const double fix = std::abs(portal_stretch_error_deg(true, seed));
+    const double seeded = std::abs(walk_in_error_deg(Mode::straight_path, false, seed));
+    const double fix = std::abs(walk_in_error_deg(Mode::straight_path, true, seed));
     EXPECT_LT(fix, 1.0) << "seed " << seed;
     sum_seeded += seeded;
     sum_fix += fix;
@@ -539,6 +539,27 @@ TEST(HdeEliminator, AStretchUnderWayAtTheHandoverStartsFromTheLastFix) {
               sum_fix / 8.0, sum_seeded / 8.0);
   EXPECT_GT(sum_seeded / 8.0, 1.0);
   EXPECT_LT(sum_fix, 0.5 * sum_seeded);
+}
+
+TEST(HdeEliminator, TheLegThatLearnsTheGridAfterADoorStartsFromTheLastFix) {
+  // The same walk through a door in grid mode: with the heading absolute, the one long leg
+  // makes the grid (first_leg_m), and every later leg is snapped to it, so the grid holds the
+  // leg's error for as long as the walker stays. Carried, that leg is fitted from the last fix,
+  // but the grid is made at once from the 18 strides since, which cannot tell a 150-deg/h drift
+  // (it leaves ~1 deg); from the seed, the host's coasting is in it too. Seeds 1-8: 1.13 deg on
+  // average from the last fix, 2.32 from the seed.
+  double sum_seeded = 0.0, sum_fix = 0.0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    const double seeded = std::abs(walk_in_error_deg(Mode::grid, false, seed));
+    const double fix = std::abs(walk_in_error_deg(Mode::grid, true, seed));
+    EXPECT_LT(fix, 1.5) << "seed " << seed;
+    sum_seeded += seeded;
+    sum_fix += fix;
+  }
+  std::printf("[ figures  ] the grid after the door: %.2f deg on average from the last fix, %.2f from the seed\n",
+              sum_fix / 8.0, sum_seeded / 8.0);
+  EXPECT_GT(sum_seeded / 8.0, 2.0);
+  EXPECT_LT(sum_fix, 0.6 * sum_seeded);
 }
 
 TEST(HdeEliminator, ShadowFollowsTheHostAndActivationDoesNotJump) {

@@ -96,10 +96,10 @@ hde::HdeParams read_params(const Host& h) {
   p.first_leg_m = bounded(h, "first_leg_m", 30.0, 0.0, 10000.0);
   // Inactive usually means outdoors, where straight legs follow streets, not this building.
   p.learn_in_shadow = h.boolean("learn_in_shadow", false);
-  // Straight-path: a straight run under way at the activation (the approach to a portal) is
+  // A straight run under way at the activation (the approach to a portal, or to a door) is
   // measured from the host's last well-known absolute heading on it, not from the handover,
   // which holds whatever the host gained while coasting from there (docs/hde.md).
-  p.stretch_from_last_fix = h.boolean("stretch_from_last_fix", true);
+  p.run_from_last_fix = h.boolean("run_from_last_fix", true);
   // The turn test fits the walked direction over this trailing distance (slope error
   // 2 deg * sqrt(12 L) / W^1.5 with L = 1.3 m strides); also how far behind the live filter the
   // confirmed one measures, and the longest wait after a curve. Buildings: 60 m, a long

@@ -51,9 +51,8 @@ void HeadingDriftEliminator::set_active(bool active) {
   confirmed_.forget_offset();
   mag_noise_.reset();
   reset_leg();
-  // Straight-path mode keeps the run (PDR-frame strides, whoever steers): it may carry into
-  // the activation (anchor_), and the seed restarts the detector when it does not.
-  if (p_.mode == Mode::grid) detector_.reset();
+  // The run is kept (PDR-frame strides, whoever steers): it may carry into the activation
+  // (anchor_), and the seed restarts the detector when it does not.
   leg_fit_id_.reset();  // its leg went with the detector's run
   last_output_.reset();
   if (!active) pending_seed_.reset();
@@ -175,7 +174,7 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
       if (brk != LegBreak::none) end_leg(brk, in.t_s);  // a curve's leg is withdrawn
       offer_for_learning(in);
     }
-    if (p_.mode == Mode::straight_path) update_anchor(in);
+    update_anchor(in);
     out.state = HdeState::shadow;
     out.status = "shadow: following the host";
     last_output_.reset();
@@ -183,7 +182,7 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
     return out;
   }
   if (pending_seed_) {
-    if (!carry_run_at_activation()) {
+    if (!carry_run_at_activation(in)) {
       filter_.follow(wrap_pi(pending_seed_->first - in.pdr_heading_rad), pending_seed_->second);
       reset_leg();
       detector_.reset();
@@ -221,7 +220,7 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
   return out;
 }
 
-// Straight-path, inactive: the anchor is the footfall of the run where the host's absolute
+// Inactive: the anchor is the footfall of the run where the host's absolute
 // heading had its smallest variance, the latest of those within 1 % of it: every footfall while
 // the host's fixes hold its variance level (a clean magnetometer), none once it coasts and the
 // variance grows. Not our own prediction of it: a coasting host predicts from the same gyros,
@@ -229,7 +228,7 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
 // filter lets its bias wander by 0.36 deg/h per sqrt(s), a tunnel's drift moved by 100 deg/h).
 void HeadingDriftEliminator::update_anchor(const FootfallInput& in) {
   const auto& run = detector_.run();
-  if (!p_.stretch_from_last_fix || run.empty()) {
+  if (!p_.run_from_last_fix || run.empty()) {
     anchor_run_.reset();
     return;
   }
@@ -238,19 +237,43 @@ void HeadingDriftEliminator::update_anchor(const FootfallInput& in) {
   if (anchor_run_ && in.fused_heading_variance_rad2 > 1.01 * anchor_host_variance_) return;
   anchor_ = filter_;  // it follows the host at this footfall
   anchor_run_ = run.front().id;
+  anchor_stride_ = run.back().id;
   anchor_host_variance_ = in.fused_heading_variance_rad2;
 }
 
-// At a seed: start from the anchor if the run it belongs to is still under way. Its strides,
-// all of them, are then measured as the stretch's once the run is long enough, exactly as if
-// the mode had been active from the anchor on; the magnetometer's offset starts from here.
-bool HeadingDriftEliminator::carry_run_at_activation() {
+// At a seed, if the run the anchor belongs to is still under way, it carries on from the
+// anchor, as if the mode had been active since that fix. Straight-path: the filter starts from
+// the anchor, and the run's strides from a curvature window before the anchor's on are
+// measured as the stretch's once the run is long enough (not all of a long approach: they
+// would tell the direction through a drift rate taken as constant over the whole run, and
+// after a 300-m approach that was 5 % max on three seeds of eight); the magnetometer's offset
+// starts from here. Grid mode, with the grid still
+// to be learnt: the output starts from the seed as always (it follows the host until the grid
+// is known), but the leg that learns the grid is fitted from the anchor.
+bool HeadingDriftEliminator::carry_run_at_activation(const FootfallInput& in) {
   const auto& run = detector_.run();
-  if (p_.mode != Mode::straight_path || !anchor_run_ || run.empty() || *anchor_run_ != run.front().id) return false;
-  filter_ = anchor_;
-  filter_.forget_offset();
-  reset_leg();
-  next_live_ = next_confirmed_ = run.front().id;
+  if (!anchor_run_ || run.empty() || *anchor_run_ != run.front().id) return false;
+  const auto at = std::find_if(run.begin(), run.end(), [&](const LegStride& s) { return s.id == anchor_stride_; });
+  if (at == run.end()) return false;
+  if (p_.mode == Mode::straight_path) {
+    filter_ = anchor_;
+    filter_.forget_offset();
+    reset_leg();
+    // A stretch starts with a curvature window of strides measured at once; so does this one,
+    // ending at the anchor.
+    const auto first = std::find_if(run.begin(), at, [&](const LegStride& s) {
+      return at->distance_m - s.distance_m <= p_.leg.curvature_window_m;
+    });
+    next_live_ = next_confirmed_ = first->id;
+  } else {
+    if (grid_.known()) return false;
+    filter_.follow(wrap_pi(pending_seed_->first - in.pdr_heading_rad), pending_seed_->second);
+    reset_leg();
+    leg_fit_ = anchor_;
+    leg_fit_.start_leg_from_stride(at->direction_rad, sq(p_.leg.stride_sigma_rad), in.t_s - at->t_s);
+    leg_fit_id_ = run.front().id;
+    leg_fit_next_ = anchor_stride_ + 1;
+  }
   last_event_ = "straight run carried from the last absolute heading";
   return true;
 }

@@ -64,10 +64,11 @@ struct HdeParams {
   // ... until the walk has measured it on its stretches (MagneticNoiseEstimate), if true.
   bool mag_sigma_measured = true;
   double mag_offset_walk_rad_sqrt_m = 0.0;  // random walk of b per sqrt(metre walked)
-  // Straight-path mode: a straight run that is under way when the mode is activated (the walk
-  // into a tunnel's portal) keeps its strides, measured from the footfall of the run where the
-  // host's absolute heading was best known, not from the activation (see anchor_).
-  bool stretch_from_last_fix = true;
+  // A straight run under way when the instance is activated (the walk into a tunnel's portal
+  // or through a building's door) carries on from the footfall of the run where the host's
+  // absolute heading was best known, not from the activation (see anchor_): straight-path
+  // mode's stretch, grid mode's leg that learns the grid.
+  bool run_from_last_fix = true;
   StraightLegParams leg;
   DriftFilterParams filter;
 };
@@ -143,7 +144,7 @@ class HeadingDriftEliminator {
   void offer_for_learning(const FootfallInput& in);
   void observe_magnetometer(const FootfallInput& in);
   void update_anchor(const FootfallInput& in);
-  bool carry_run_at_activation();
+  bool carry_run_at_activation(const FootfallInput& in);
   double mag_variance() const;  // of one magnetic heading, rad^2: measured, or the prior
   void fill_values(const FootfallInput& in, HdeOutput& out) const;
 
@@ -160,13 +161,15 @@ class HeadingDriftEliminator {
   DriftFilter leg_fit_;
   std::optional<std::uint64_t> leg_fit_id_;  // first stride of the leg it fits
   std::uint64_t leg_fit_next_ = 0;           // first stride id it has not measured
-  // Straight-path, inactive: the host-following filter as it was at the footfall of the current
-  // run where the host's heading was absolute and best known (the magnetometer's last fix
-  // before a portal), predicted since without a stride. Activated during that run, the filter
-  // starts from it, so the run's strides fit the drift since that fix, where a seed taken at
-  // the activation would hold what the host's coasting gained since then as a fixed offset.
+  // Inactive: the host-following filter as it was at the footfall of the current run where the
+  // host's heading was absolute and best known (the magnetometer's last fix before a portal or
+  // a door), predicted since without a stride. Activated during that run, the stretch (or the
+  // leg that learns the grid) starts from it, so the run's strides fit the drift since that
+  // fix, where a seed taken at the activation would hold what the host's coasting gained since
+  // then as a fixed offset.
   DriftFilter anchor_;
   std::optional<std::uint64_t> anchor_run_;  // first stride of the run it belongs to
+  std::uint64_t anchor_stride_ = 0;          // the stride of its footfall
   double anchor_host_variance_ = 0.0;        // the host's heading variance there
   StraightLegDetector detector_;
   DominantDirections grid_;
