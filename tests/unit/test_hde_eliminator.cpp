@@ -520,6 +520,23 @@ double walk_in_error_deg(Mode mode, bool from_last_fix, unsigned seed) {
   for (std::size_t i = handover + 1; i < p.dirs.size(); ++i) r.push_back(host.step(pdr.footfall(p.dirs[i]), p.dirs[i]));
   return leg_error(r, r.size() - 154, r.size()) / kDeg;
 }
+
+// That walk, seeds 1-8: each seed's error carried from the last fix is below worst_deg; the
+// mean absolute error seeded at the handover is over min_seeded_deg, and the carried one below
+// ratio times it.
+void expect_walk_in_from_the_last_fix(Mode mode, double worst_deg, double min_seeded_deg, double ratio) {
+  double from_fix = 0.0, seeded = 0.0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    const double fix = std::abs(walk_in_error_deg(mode, true, seed));
+    EXPECT_LT(fix, worst_deg) << "seed " << seed;
+    from_fix += fix / 8.0;
+    seeded += std::abs(walk_in_error_deg(mode, false, seed)) / 8.0;
+  }
+  std::printf("[ figures  ] %s: %.2f deg on average from the last fix, %.2f seeded at the handover\n",
+              mode == Mode::grid ? "the grid after the door" : "after the portal", from_fix, seeded);
+  EXPECT_GT(seeded, min_seeded_deg);
+  EXPECT_LT(from_fix, ratio * seeded);
+}
 }  // namespace
 
 TEST(HdeEliminator, AStretchUnderWayAtTheHandoverStartsFromTheLastFix) {
@@ -527,18 +544,7 @@ TEST(HdeEliminator, AStretchUnderWayAtTheHandoverStartsFromTheLastFix) {
   // as an offset that no stride can see; measured from the host's last clean fix on the same
   // straight, the strides since then tell the drift that made it. Seeds 1-8: 0.15 deg on
   // average against 1.77.
-  double sum_seeded = 0.0, sum_fix = 0.0;
-  for (unsigned seed = 1; seed <= 8; ++seed) {
-    const double seeded = std::abs(walk_in_error_deg(Mode::straight_path, false, seed));
-    const double fix = std::abs(walk_in_error_deg(Mode::straight_path, true, seed));
-    EXPECT_LT(fix, 1.0) << "seed " << seed;
-    sum_seeded += seeded;
-    sum_fix += fix;
-  }
-  std::printf("[ figures  ] after the portal: %.2f deg on average from the last fix, %.2f seeded at the handover\n",
-              sum_fix / 8.0, sum_seeded / 8.0);
-  EXPECT_GT(sum_seeded / 8.0, 1.0);
-  EXPECT_LT(sum_fix, 0.5 * sum_seeded);
+  expect_walk_in_from_the_last_fix(Mode::straight_path, 1.0, 1.0, 0.5);
 }
 
 TEST(HdeEliminator, TheLegThatLearnsTheGridAfterADoorStartsFromTheLastFix) {
@@ -548,18 +554,7 @@ TEST(HdeEliminator, TheLegThatLearnsTheGridAfterADoorStartsFromTheLastFix) {
   // but the grid is made at once from the 18 strides since, which cannot tell a 150-deg/h drift
   // (it leaves ~1 deg); from the seed, the host's coasting is in it too. Seeds 1-8: 1.13 deg on
   // average from the last fix, 2.32 from the seed.
-  double sum_seeded = 0.0, sum_fix = 0.0;
-  for (unsigned seed = 1; seed <= 8; ++seed) {
-    const double seeded = std::abs(walk_in_error_deg(Mode::grid, false, seed));
-    const double fix = std::abs(walk_in_error_deg(Mode::grid, true, seed));
-    EXPECT_LT(fix, 1.5) << "seed " << seed;
-    sum_seeded += seeded;
-    sum_fix += fix;
-  }
-  std::printf("[ figures  ] the grid after the door: %.2f deg on average from the last fix, %.2f from the seed\n",
-              sum_fix / 8.0, sum_seeded / 8.0);
-  EXPECT_GT(sum_seeded / 8.0, 2.0);
-  EXPECT_LT(sum_fix, 0.6 * sum_seeded);
+  expect_walk_in_from_the_last_fix(Mode::grid, 1.5, 2.0, 0.6);
 }
 
 TEST(HdeEliminator, ShadowFollowsTheHostAndActivationDoesNotJump) {
