@@ -220,12 +220,12 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
   return out;
 }
 
-// Inactive: the anchor is the footfall of the run where the host's absolute
-// heading had its smallest variance, the latest of those within 1 % of it: every footfall while
-// the host's fixes hold its variance level (a clean magnetometer), none once it coasts and the
-// variance grows. Not our own prediction of it: a coasting host predicts from the same gyros,
-// only with its own drift model, and may be surer of it than it should be (the magnetometer's
-// filter lets its bias wander by 0.36 deg/h per sqrt(s), a tunnel's drift moved by 100 deg/h).
+// Inactive: the anchor is the footfall of the run where the host's absolute heading had its
+// smallest variance, the latest of those within 1 % of it: every footfall while the host's
+// fixes hold its variance level (a clean magnetometer), none once it coasts and the variance
+// grows. Not our own prediction of it: a coasting host predicts from the same gyros, only with
+// its own drift model, and may be surer of it than it should be (the magnetometer's filter
+// lets its bias wander by 0.36 deg/h per sqrt(s), a tunnel's drift moved by 100 deg/h).
 void HeadingDriftEliminator::update_anchor(const FootfallInput& in) {
   const auto& run = detector_.run();
   if (!p_.run_from_last_fix || run.empty()) {
@@ -247,9 +247,9 @@ void HeadingDriftEliminator::update_anchor(const FootfallInput& in) {
 // measured as the stretch's once the run is long enough (not all of a long approach: they
 // would tell the direction through a drift rate taken as constant over the whole run, and
 // after a 300-m approach that was 5 % max on three seeds of eight); the magnetometer's offset
-// starts from here. Grid mode, with the grid still
-// to be learnt: the output starts from the seed as always (it follows the host until the grid
-// is known), but the leg that learns the grid is fitted from the anchor.
+// starts from here. Grid mode, with the grid still to be learnt: the output starts from the
+// seed as always (it follows the host until the grid is known), but the leg that learns the
+// grid is fitted from the anchor.
 bool HeadingDriftEliminator::carry_run_at_activation(const FootfallInput& in) {
   const auto& run = detector_.run();
   if (!anchor_run_ || run.empty() || *anchor_run_ != run.front().id) return false;
