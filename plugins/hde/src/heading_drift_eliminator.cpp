@@ -35,7 +35,6 @@ HeadingDriftEliminator::HeadingDriftEliminator(const HdeParams& p)
     : p_(p),
       filter_(p.filter),
       confirmed_(p.filter),
-      anchor_(p.filter),
       detector_(p.leg),
       grid_(DominantDirectionsParams{p.grid_rad, p.max_leg_error_rad, p.learn_legs, 8}) {}
 
@@ -152,10 +151,10 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
   const double direction = std::atan2(in.step_east_m, in.step_north_m);
   const double length = std::hypot(in.step_east_m, in.step_north_m);
   const double q_offset = sq(p_.mag_offset_walk_rad_sqrt_m) * length;
-  for (DriftFilter* f : {&filter_, &confirmed_, &leg_fit_, &anchor_}) {
+  for (DriftFilter* f : {&filter_, &confirmed_, &leg_fit_, anchor_ ? &anchor_->filter : nullptr}) {
+    if (!f) continue;
     if (f == &confirmed_ && !filter_.has_leg()) continue;
     if (f == &leg_fit_ && !leg_fit_id_) continue;
-    if (f == &anchor_ && !anchor_run_) continue;
     f->predict(in.dt_s, q, q_offset);
     f->shift_drift(dd);
     // The PDR corrected its own past while the walker stood: the fused heading must not jump.
@@ -182,13 +181,11 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
     return out;
   }
   if (pending_seed_) {
-    if (!carry_run_at_activation(in)) {
-      filter_.follow(wrap_pi(pending_seed_->first - in.pdr_heading_rad), pending_seed_->second);
-      reset_leg();
-      detector_.reset();
-    }
+    filter_.follow(wrap_pi(pending_seed_->first - in.pdr_heading_rad), pending_seed_->second);
+    reset_leg();
+    if (!carry_run_from_anchor(in.t_s)) detector_.reset();
     pending_seed_.reset();
-    anchor_run_.reset();
+    anchor_.reset();
   } else if (overridden) {
     follow_host(in);
     reset_leg();
@@ -229,20 +226,19 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
 void HeadingDriftEliminator::update_anchor(const FootfallInput& in) {
   const auto& run = detector_.run();
   if (!p_.run_from_last_fix || run.empty()) {
-    anchor_run_.reset();
+    anchor_.reset();
     return;
   }
-  if (anchor_run_ && *anchor_run_ != run.front().id) anchor_run_.reset();
+  if (anchor_ && anchor_->run != run.front().id) anchor_.reset();
   if (!in.fused_absolute) return;
-  if (anchor_run_ && in.fused_heading_variance_rad2 > 1.01 * anchor_host_variance_) return;
-  anchor_ = filter_;  // it follows the host at this footfall
-  anchor_run_ = run.front().id;
-  anchor_stride_ = run.back().id;
-  anchor_host_variance_ = in.fused_heading_variance_rad2;
+  if (anchor_ && in.fused_heading_variance_rad2 > 1.01 * anchor_->host_variance) return;
+  // filter_ follows the host at this footfall.
+  anchor_ = Anchor{filter_, run.front().id, run.back().id, in.fused_heading_variance_rad2};
 }
 
-// At a seed, if the run the anchor belongs to is still under way, it carries on from the
-// anchor, as if the mode had been active since that fix. Straight-path: the filter starts from
+// At a seed (after the filter has followed it), if the run the anchor belongs to is still
+// under way, it carries on from the anchor, as if the mode had been active since that fix; false
+// if it does not (the detector then restarts). Straight-path: the filter starts from
 // the anchor, and the run's strides from a curvature window before the anchor's on are
 // measured as the stretch's once the run is long enough (not all of a long approach: they
 // would tell the direction through a drift rate taken as constant over the whole run, and
@@ -250,13 +246,13 @@ void HeadingDriftEliminator::update_anchor(const FootfallInput& in) {
 // starts from here. Grid mode, with the grid still to be learnt: the output starts from the
 // seed as always (it follows the host until the grid is known), but the leg that learns the
 // grid is fitted from the anchor.
-bool HeadingDriftEliminator::carry_run_at_activation(const FootfallInput& in) {
+bool HeadingDriftEliminator::carry_run_from_anchor(double t) {
   const auto& run = detector_.run();
-  if (!anchor_run_ || run.empty() || *anchor_run_ != run.front().id) return false;
-  const auto at = std::find_if(run.begin(), run.end(), [&](const LegStride& s) { return s.id == anchor_stride_; });
+  if (!anchor_ || run.empty() || anchor_->run != run.front().id) return false;
+  const auto at = std::find_if(run.begin(), run.end(), [&](const LegStride& s) { return s.id == anchor_->stride; });
   if (at == run.end()) return false;
   if (p_.mode == Mode::straight_path) {
-    filter_ = anchor_;
+    filter_ = anchor_->filter;
     filter_.forget_offset();
     reset_leg();
     // A stretch starts with a curvature window of strides measured at once; so does this one,
@@ -267,12 +263,10 @@ bool HeadingDriftEliminator::carry_run_at_activation(const FootfallInput& in) {
     next_live_ = next_confirmed_ = first->id;
   } else {
     if (grid_.known()) return false;
-    filter_.follow(wrap_pi(pending_seed_->first - in.pdr_heading_rad), pending_seed_->second);
-    reset_leg();
-    leg_fit_ = anchor_;
-    leg_fit_.start_leg_from_stride(at->direction_rad, sq(p_.leg.stride_sigma_rad), in.t_s - at->t_s);
+    leg_fit_ = anchor_->filter;
+    leg_fit_.start_leg_from_stride(at->direction_rad, sq(p_.leg.stride_sigma_rad), t - at->t_s);
     leg_fit_id_ = run.front().id;
-    leg_fit_next_ = anchor_stride_ + 1;
+    leg_fit_next_ = anchor_->stride + 1;
   }
   last_event_ = "straight run carried from the last absolute heading";
   return true;

@@ -144,7 +144,7 @@ class HeadingDriftEliminator {
   void offer_for_learning(const FootfallInput& in);
   void observe_magnetometer(const FootfallInput& in);
   void update_anchor(const FootfallInput& in);
-  bool carry_run_at_activation(const FootfallInput& in);
+  bool carry_run_from_anchor(double t_s);
   double mag_variance() const;  // of one magnetic heading, rad^2: measured, or the prior
   void fill_values(const FootfallInput& in, HdeOutput& out) const;
 
@@ -167,10 +167,13 @@ class HeadingDriftEliminator {
   // leg that learns the grid) starts from it, so the run's strides fit the drift since that
   // fix, where a seed taken at the activation would hold what the host's coasting gained since
   // then as a fixed offset.
-  DriftFilter anchor_;
-  std::optional<std::uint64_t> anchor_run_;  // first stride of the run it belongs to
-  std::uint64_t anchor_stride_ = 0;          // the stride of its footfall
-  double anchor_host_variance_ = 0.0;        // the host's heading variance there
+  struct Anchor {
+    DriftFilter filter;
+    std::uint64_t run = 0;       // first stride of the run it belongs to
+    std::uint64_t stride = 0;    // the stride of its footfall
+    double host_variance = 0.0;  // the host's heading variance there
+  };
+  std::optional<Anchor> anchor_;
   StraightLegDetector detector_;
   DominantDirections grid_;
   HdeStatistics stats_;

@@ -25,7 +25,7 @@ class MagneticNoiseEstimate {
  public:
   // Batch sizes, footfalls: 12-48 strides is 15-60 m, the rails' pattern and a bend's length.
   static constexpr std::array<std::size_t, 3> kBatchSizes{12, 24, 48};
-  static constexpr std::size_t kLargestBatch = 48;
+  static constexpr std::size_t kLargestBatch = kBatchSizes.back();
   // A scale counts once its windows span this many batches (in one run: (k - 1) B + 1
   // windows); the estimate is ready once the middle scale counts (96 readings, about 125 m of
   // stretch).
