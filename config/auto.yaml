@@ -61,6 +61,7 @@ aiding:
       params:
         mode: straight-path
         magnetometer: mag             # its heading, disturbed, as a relative measure through bends
+        drift_from: hde               # a corridor's drift comes with the heading at the handover
 contexts:
   initial: unknown
   active:

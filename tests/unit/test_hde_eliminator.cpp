@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "hde_test_walk.hpp"
@@ -555,6 +556,123 @@ TEST(HdeEliminator, TheLegThatLearnsTheGridAfterADoorStartsFromTheLastFix) {
   // (it leaves ~1 deg); from the seed, the host's coasting is in it too. Seeds 1-8: 1.13 deg on
   // average from the last fix, 2.32 from the seed.
   expect_walk_in_from_the_last_fix(Mode::grid, 1.5, 2.0, 0.6);
+}
+
+namespace {
+// A long corridor, then a gentle bend (a tunnel's, walked in grid mode before the classifier
+// calls it a tunnel): 300 m at 80 deg, a 400-m radius bend through 25 deg, 100 m at 105 deg,
+// a drift of 150 deg/h either way; the grid configured, the heading absolute. The worst error
+// of the walked direction (deg) over 10-stride windows from the bend's start to the end.
+double corridor_bend_error_deg(double drift_deg_h, unsigned seed) {
+  auto params = default_params();
+  params.building_heading_rad = 80.0 * kDeg;
+  HeadingDriftEliminator aid(params);
+  Host host(aid);
+  host.set_absolute(true);
+  Pdr pdr(drifting(drift_deg_h, seed));
+  const BendTunnel t = bend_tunnel(300, 100, 400, 25);
+  const auto r = walk(t.path, pdr, host);
+  double worst = 0.0;
+  for (std::size_t i = t.bend; i + 10 <= r.size(); i += 5) worst = std::max(worst, std::abs(leg_error(r, i, i + 10)));
+  return worst / kDeg;
+}
+}  // namespace
+
+TEST(HdeEliminator, ABendAfterALongCorridorIsFoundAgainstTheDriftTheCorridorTaught) {
+  // The turn test weighs a run's trend against a drift. Taken where the run began, that is
+  // the prior's (0 +- 80 deg/h): a drift that turns the PDR the other way from the bend hides
+  // 150 deg/h of it, and the bend's first 45 m are snapped to the corridor. Against the
+  // confirmed filter's drift, which the corridor's strides taught, the bend is found after
+  // about 30 m whichever way the drift goes. Drifts of +-150 deg/h, seeds 1-4 each: 1.55 deg
+  // worst on average (2.18 at worst); against the run's first drift 2.57 (4.63).
+  double worst = 0.0, sum = 0.0;
+  for (double drift : {150.0, -150.0})
+    for (unsigned seed = 1; seed <= 4; ++seed) {
+      const double e = corridor_bend_error_deg(drift, seed);
+      worst = std::max(worst, e);
+      sum += e / 8.0;
+    }
+  std::printf("[ figures  ] a bend after a corridor: %.2f deg worst on average, %.2f at worst\n", sum, worst);
+  EXPECT_LT(sum, 1.9);
+  EXPECT_LT(worst, 3.0);
+}
+
+namespace {
+double value_of(const HdeOutput& o, const std::string& name) {
+  for (const auto& [n, v] : o.values)
+    if (n == name) return v;
+  return std::nan("");
+}
+
+// A building's corridor (grid mode, the grid configured, 250 m at 80 deg), a corner, and
+// then a tunnel that bends at once (straight-path mode: a 400-m radius through 40 deg, no
+// straight before it to measure a drift on), with a 150 deg/h drift either way. The grid
+// instance steers the corridor; the straight-path one, in shadow, hears its drift
+// (FootfallInput::host_drift, as the plugin reads params.drift_from) when `handed_over`;
+// at the corner the host hands over to it. The walked direction's error (deg) over the last
+// 10 strides of the bend.
+double bend_after_handover_error_deg(double drift_deg_h, unsigned seed, bool handed_over) {
+  auto grid_params = default_params();
+  grid_params.building_heading_rad = 80.0 * kDeg;
+  HeadingDriftEliminator grid(grid_params);
+  HeadingDriftEliminator path(default_params(Mode::straight_path));
+  path.set_active(false);
+  Pdr pdr(drifting(drift_deg_h, seed));
+  Path p;
+  p.straight(80, 250).corner(80, 170);
+  const std::size_t handover = p.dirs.size();
+  p.arc(170, 400, 40);
+  double correction = 0.0, variance = (0.5 * kDeg) * (0.5 * kDeg);
+  std::vector<FootfallRecord> r;
+  for (std::size_t i = 0; i < p.dirs.size(); ++i) {
+    FootfallInput in = pdr.footfall(p.dirs[i]);
+    in.fused_heading_rad = wrap_two_pi(in.pdr_heading_rad + correction);
+    in.fused_heading_variance_rad2 = variance;
+    in.fused_absolute = true;
+    if (i == handover) {
+      grid.set_active(false);
+      path.seed(in.fused_heading_rad, variance);
+      path.set_active(true);
+    }
+    const HdeOutput g = grid.on_footfall(in);
+    if (handed_over && g.has_correction) {
+      in.host_drift_rad_s = value_of(g, "drift_deg_h") * kDeg / 3600.0;
+      in.host_drift_variance = std::pow(value_of(g, "drift_sigma_deg_h") * kDeg / 3600.0, 2);
+    }
+    const HdeOutput t = path.on_footfall(in);
+    const HdeOutput& steering = i < handover ? g : t;
+    if (steering.has_correction) {
+      correction = steering.correction_rad;
+      variance = steering.variance_rad2;
+    }
+    FootfallRecord rec;
+    rec.true_dir = p.dirs[i];
+    rec.fused_walk_dir = std::atan2(in.step_east_m, in.step_north_m) + correction;
+    r.push_back(rec);
+  }
+  return leg_error(r, r.size() - 10, r.size()) / kDeg;
+}
+}  // namespace
+
+TEST(HdeEliminator, TheDriftOneInstanceLearntIsHandedToTheNext) {
+  // The seed carries the heading and its variance, not the drift the corridor's legs taught
+  // the grid instance; a tunnel that bends from its portal has no straight to learn it on,
+  // so the heading drifts through the bend at the whole residual rate. Heard in shadow
+  // (params.drift_from), the drift comes with the heading. Drifts of +-150 deg/h, seeds 1-4
+  // each, the error at the end of the bend: 0.59 deg on average (1.55 at worst); seeded
+  // alone, 9.84 on average.
+  double worst = 0.0, sum = 0.0, alone = 0.0;
+  for (double drift : {150.0, -150.0})
+    for (unsigned seed = 1; seed <= 4; ++seed) {
+      const double e = std::abs(bend_after_handover_error_deg(drift, seed, true));
+      worst = std::max(worst, e);
+      sum += e / 8.0;
+      alone += std::abs(bend_after_handover_error_deg(drift, seed, false)) / 8.0;
+    }
+  std::printf("[ figures  ] the bend after the handover: %.2f deg on average, %.2f at worst; seeded alone %.2f\n",
+              sum, worst, alone);
+  EXPECT_LT(worst, 2.0);
+  EXPECT_GT(alone, 3.0);
 }
 
 TEST(HdeEliminator, ShadowFollowsTheHostAndActivationDoesNotJump) {

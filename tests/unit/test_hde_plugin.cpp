@@ -11,10 +11,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <initializer_list>
 #include <map>
 #include <numbers>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pdrnav/sdk/plugin_abi.h"
@@ -129,6 +131,30 @@ class HdePluginTest : public ::testing::Test {
 
 #define EXPECT_HAS(text, part) EXPECT_NE((text).find(part), std::string::npos) << "in: " << (text)
 
+// Another instance's output with these values, for aid_output.
+pdrnav_heading_output output_saying(std::initializer_list<std::pair<const char*, double>> values) {
+  pdrnav_heading_output o{};
+  o.struct_size = sizeof o;
+  for (const auto& [name, value] : values) {
+    std::strcpy(o.values[o.value_count].name, name);
+    o.values[o.value_count++].value = value;
+  }
+  return o;
+}
+
+// A footfall at a PDR and fused heading of 30 deg, one 1.3-m stride north after the last.
+pdrnav_footfall footfall_at_30_deg() {
+  pdrnav_footfall f{};
+  f.struct_size = sizeof f;
+  f.attitude_wxyz[0] = 1.0;
+  f.heading_rad = 30.0 * kDeg;
+  f.heading_variance = f.fused_heading_variance_rad2 = 1e-4;
+  f.fused_heading_rad = 30.0 * kDeg;
+  f.dt_since_last = 1.1;
+  f.step[1] = 1.3;
+  return f;
+}
+
 }  // namespace
 
 TEST_F(HdePluginTest, DescriptorNamesTheTypeAndItsContexts) {
@@ -175,7 +201,7 @@ TEST_F(HdePluginTest, EveryParamIsReadInCreate) {
                           "gate_sigmas", "max_refusals", "resume_legs", "learn_legs", "first_leg_m", "learn_in_shadow",
                           "curvature_window_m", "curvature_sigmas", "drift_prior_deg_h", "drift_walk_deg_h_sqrt_s",
                           "turn_noise_pct", "heading_noise_deg2_s", "follow_pdr_bias", "rest_drift_update", "magnetometer",
-                          "mag_sigma_deg", "mag_sigma_measured", "mag_offset_walk_deg_sqrt_m"})
+                          "mag_sigma_deg", "mag_sigma_measured", "mag_offset_walk_deg_sqrt_m", "run_from_last_fix", "drift_from"})
     EXPECT_TRUE(host_.asked.count(key)) << key;
 }
 
@@ -280,27 +306,14 @@ TEST_F(HdePluginTest, StraightPathHearsTheNamedMagnetometer) {
     EXPECT_NE(inst, nullptr);
     if (!inst) return std::nan("");
     EXPECT_EQ(d_->set_active(inst, 1), PDRNAV_OK);
-    pdrnav_heading_output mag{};
-    mag.struct_size = sizeof mag;
+    pdrnav_heading_output mag = output_saying({{"mag_heading_deg", 37.0}, {"calibrations", 1.0}});
     mag.flags = flags;
-    mag.value_count = 2;
-    std::strcpy(mag.values[0].name, "mag_heading_deg");
-    mag.values[0].value = 37.0;
-    std::strcpy(mag.values[1].name, "calibrations");
-    mag.values[1].value = 1.0;
     if (speaks) host_.spoken["mag"] = mag;
-    pdrnav_footfall f{};
-    f.struct_size = sizeof f;
-    f.attitude_wxyz[0] = 1.0;
-    f.heading_rad = 30.0 * kDeg;
-    f.heading_variance = f.fused_heading_variance_rad2 = 1e-4;
-    f.fused_heading_rad = 30.0 * kDeg;
+    pdrnav_footfall f = footfall_at_30_deg();
     pdrnav_heading_output out{};
     for (int i = 0; i < 3; ++i) {
       f.index = static_cast<std::uint64_t>(i);
       f.t = 1.1 * (i + 1);
-      f.dt_since_last = 1.1;
-      f.step[1] = 1.3;
       out = pdrnav_heading_output{};
       out.struct_size = sizeof out;
       EXPECT_EQ(d_->on_footfall(inst, &f, nullptr, &out), PDRNAV_OK);
@@ -317,4 +330,48 @@ TEST_F(HdePluginTest, StraightPathHearsTheNamedMagnetometer) {
   EXPECT_TRUE(std::isnan(offset_after(false, 0)));
   ASSERT_EQ(host_.warnings.size(), 1u);
   EXPECT_HAS(host_.warnings[0], "params.magnetometer: instance 'mag' has not spoken before this one");
+}
+
+// params.drift_from: in shadow, the drift of the first named instance that steers (its
+// output is not none) and says drift_deg_h and drift_sigma_deg_h is taken over with the
+// heading; one that has stopped steering is not heard, and a name that never speaks is warned
+// about once.
+TEST_F(HdePluginTest, ShadowHearsTheDriftOfTheInstanceThatSteers) {
+  host_ = FakeHost{};
+  host_.texts = {{"mode", "straight-path"}, {"drift_from", "mag, hde"}};
+  pdrnav_instance* inst = create();
+  ASSERT_NE(inst, nullptr);
+  EXPECT_EQ(d_->set_active(inst, 0), PDRNAV_OK);
+  pdrnav_heading_output grid = output_saying({{"drift_deg_h", -140.0}, {"drift_sigma_deg_h", 12.0}});
+  grid.kind = PDRNAV_OUTPUT_HEADING_CORRECTION;
+  grid.heading_rad = 0.1;
+  grid.variance_rad2 = 1e-4;
+  host_.spoken["hde"] = grid;
+  pdrnav_footfall f = footfall_at_30_deg();
+  auto step = [&](int i) {
+    f.index = static_cast<std::uint64_t>(i);
+    f.t = 1.1 * (i + 1);
+    pdrnav_heading_output out{};
+    out.struct_size = sizeof out;
+    EXPECT_EQ(d_->on_footfall(inst, &f, nullptr, &out), PDRNAV_OK);
+    std::map<std::string, double> v;
+    for (uint32_t k = 0; k < out.value_count; ++k) v[out.values[k].name] = out.values[k].value;
+    return v;
+  };
+  for (int i = 0; i < 3; ++i) {
+    const auto v = step(i);
+    EXPECT_NEAR(v.at("drift_deg_h"), -140.0, 1e-9);
+    EXPECT_NEAR(v.at("drift_sigma_deg_h"), 12.0, 0.01);
+  }
+  ASSERT_EQ(host_.warnings.size(), 1u);
+  EXPECT_HAS(host_.warnings[0], "params.drift_from: instance 'mag' has not spoken before this one");
+  // The grid instance hands over (its output is none from now on): its last drift stays, and
+  // grows uncertain by the drift's random walk.
+  host_.spoken["hde"].kind = PDRNAV_OUTPUT_NONE;
+  host_.spoken["hde"].values[0].value = 500.0;
+  const auto v = step(3);
+  EXPECT_NEAR(v.at("drift_deg_h"), -140.0, 1e-9);
+  EXPECT_GT(v.at("drift_sigma_deg_h"), 12.0);
+  EXPECT_EQ(host_.warnings.size(), 1u);
+  d_->destroy(inst);
 }

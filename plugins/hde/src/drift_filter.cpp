@@ -25,6 +25,13 @@ void DriftFilter::follow(double correction_rad, double variance_rad2) {
   has_leg_ = false;
 }
 
+void DriftFilter::follow_drift(double drift_rad_s, double variance) {
+  if (!std::isfinite(drift_rad_s) || !(variance >= 0.0) || !std::isfinite(variance)) return;
+  for (int i = 0; i < 4; ++i) P_(1, i) = P_(i, 1) = 0.0;
+  P_(1, 1) = variance;
+  x_(1) = drift_rad_s;
+}
+
 void DriftFilter::predict(double dt, double heading_noise_rad2, double offset_noise_rad2) {
   if (!(dt > 0.0) || !std::isfinite(dt)) dt = 0.0;
   Eigen::Matrix4d F = Eigen::Matrix4d::Identity();

@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "pdrnav/hde/heading_drift_eliminator.hpp"
 #include "pdrnav/sdk/heading_aid_plugin.hpp"
@@ -37,6 +38,25 @@ std::size_t count(const Host& h, const char* key, std::size_t def, double lo, do
 
 // params.magnetometer: the instance whose heading straight-path mode measures ("": none).
 std::string magnetometer_instance(const Host& h) { return h.text("magnetometer", ""); }
+
+// params.drift_from: the instances (comma-separated, each configured before this one) whose
+// drift this one takes over while it shadows them, "" none: another HDE instance's drift,
+// learnt on the straights before the handover (docs/hde.md, stop 32).
+std::vector<std::string> drift_sources(const Host& h) {
+  std::vector<std::string> names;
+  std::string list = h.text("drift_from", "");
+  std::size_t at = 0;
+  while (at <= list.size()) {
+    std::size_t end = list.find(',', at);
+    if (end == std::string::npos) end = list.size();
+    std::string name = list.substr(at, end - at);
+    name.erase(0, name.find_first_not_of(" \t"));
+    name.erase(name.find_last_not_of(" \t") + 1);
+    if (!name.empty()) names.push_back(name);
+    at = end + 1;
+  }
+  return names;
+}
 
 hde::HdeParams read_params(const Host& h) {
   hde::HdeParams p;
@@ -176,7 +196,11 @@ double vertical_bias_variance(const pdrnav_footfall& f) {
 class HdePlugin final : public pdrnav::sdk::HeadingAidPlugin {
  public:
   explicit HdePlugin(const Host& host)
-      : HeadingAidPlugin(host), hde_(read_params(host)), magnetometer_(magnetometer_instance(host)) {}
+      : HeadingAidPlugin(host),
+        hde_(read_params(host)),
+        magnetometer_(magnetometer_instance(host)),
+        drift_from_(drift_sources(host)),
+        drift_warned_(drift_from_.size(), false) {}
 
   ~HdePlugin() override {
     try {
@@ -210,6 +234,7 @@ class HdePlugin final : public pdrnav::sdk::HeadingAidPlugin {
     in.fused_heading_variance_rad2 = f.fused_heading_variance_rad2;
     in.fused_absolute = pdrnav::sdk::fused_heading_absolute(f);
     if (!magnetometer_.empty()) hear_magnetometer(in);
+    hear_drift(in);
 
     const hde::HdeOutput o = hde_.on_footfall(in);
     pdrnav::sdk::HeadingOutput out = o.has_correction
@@ -247,8 +272,32 @@ class HdePlugin final : public pdrnav::sdk::HeadingAidPlugin {
     in.mag_calibration = pdrnav::sdk::named_value(*o, "calibrations").value_or(0.0);
   }
 
+  // The drift of the first instance of params.drift_from that steers the host (its output is
+  // not none) and says one. Only instances configured before this one have spoken.
+  void hear_drift(hde::FootfallInput& in) {
+    for (std::size_t i = 0; i < drift_from_.size(); ++i) {
+      const std::string& name = drift_from_[i];
+      const auto o = host().aid_output(name.c_str());
+      if (!o && !drift_warned_[i]) {
+        host().warn("params.drift_from: instance '" + name +
+                    "' has not spoken before this one (configure it earlier in aiding.instances); "
+                    "its drift is not heard");
+        drift_warned_[i] = true;
+      }
+      if (!o || o->kind == PDRNAV_OUTPUT_NONE) continue;
+      const auto drift = pdrnav::sdk::named_value(*o, "drift_deg_h");
+      const auto sigma = pdrnav::sdk::named_value(*o, "drift_sigma_deg_h");
+      if (!drift || !sigma || !std::isfinite(*drift) || !std::isfinite(*sigma)) continue;
+      in.host_drift_rad_s = *drift * kDegPerHour;
+      in.host_drift_variance = (*sigma * kDegPerHour) * (*sigma * kDegPerHour);
+      return;
+    }
+  }
+
   hde::HeadingDriftEliminator hde_;
   std::string magnetometer_;
+  std::vector<std::string> drift_from_;
+  std::vector<bool> drift_warned_;
   bool warned_ = false;
 };
 

@@ -59,6 +59,7 @@ void HeadingDriftEliminator::set_active(bool active) {
 
 void HeadingDriftEliminator::follow_host(const FootfallInput& in) {
   filter_.follow(wrap_pi(in.fused_heading_rad - in.pdr_heading_rad), in.fused_heading_variance_rad2);
+  filter_.follow_drift(in.host_drift_rad_s, in.host_drift_variance);
 }
 
 void HeadingDriftEliminator::reset_leg() {
@@ -199,12 +200,12 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
   } else {
     straight_path_step(in, out, brk);
     observe_magnetometer(in);
-    // The next turn test against a drift no stride of its window has told: the confirmed
-    // filter's while a stretch is held (it measures a stride only a window after it), else
-    // the filter's, which no stride measures between stretches.
-    const DriftFilter& ref = filter_.has_leg() ? confirmed_ : filter_;
-    detector_.update_reference_drift(ref.drift_rad_s(), ref.drift_variance());
   }
+  // The next turn test against a drift no stride of its window has told: the confirmed
+  // filter's while a leg or stretch is held (it measures a stride only a window after it),
+  // else the filter's, which no stride measures between them.
+  const DriftFilter& ref = filter_.has_leg() ? confirmed_ : filter_;
+  detector_.update_reference_drift(ref.drift_rad_s(), ref.drift_variance());
 
   if (out.has_correction) {
     out.correction_rad = filter_.correction_rad();

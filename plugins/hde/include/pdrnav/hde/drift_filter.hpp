@@ -32,6 +32,9 @@ class DriftFilter {
   // and b and their variances kept (the PDR's residual drift, whoever steers; the local
   // disturbance), correlations dropped. theta is invalidated.
   void follow(double correction_rad, double variance_rad2);
+  // The steering aid's drift rate and its variance (shadow mode, when it says them): d and
+  // P_dd replaced, d's correlations dropped.
+  void follow_drift(double drift_rad_s, double variance);
 
   // Over dt: c += d dt; heading_noise_rad2 is the white heading noise gained in dt (the PDR's
   // variance growth and the turn term), the drift random walk integrates into c.

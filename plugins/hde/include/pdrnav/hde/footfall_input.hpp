@@ -35,6 +35,11 @@ struct FootfallInput {
   // moves every later heading, so the offset is learnt again.
   double mag_heading_rad = std::numeric_limits<double>::quiet_NaN();
   double mag_calibration = 0.0;
+  // The residual drift (dc/dt, rad/s, and its variance) that the aid steering the host
+  // corrects, when that aid is one of params.drift_from and says it (values drift_deg_h and
+  // drift_sigma_deg_h); NaN otherwise. Inactive, the filter takes it over with the heading.
+  double host_drift_rad_s = std::numeric_limits<double>::quiet_NaN();
+  double host_drift_variance = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace pdrnav::hde
