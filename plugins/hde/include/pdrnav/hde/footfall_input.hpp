@@ -37,7 +37,8 @@ struct FootfallInput {
   double mag_calibration = 0.0;
   // The residual drift (dc/dt, rad/s, and its variance) that the aid steering the host
   // corrects, when that aid is one of params.drift_from and says it (values drift_deg_h and
-  // drift_sigma_deg_h); NaN otherwise. Inactive, the filter takes it over with the heading.
+  // drift_sigma_deg_h); NaN otherwise. Wherever the filter follows the host (inactive, grid
+  // mode still learning, another aid steered), it takes this over with the heading.
   double host_drift_rad_s = std::numeric_limits<double>::quiet_NaN();
   double host_drift_variance = std::numeric_limits<double>::quiet_NaN();
 };
