@@ -142,6 +142,13 @@ pdrnav_heading_output output_saying(std::initializer_list<std::pair<const char*,
   return o;
 }
 
+// An output's named values.
+std::map<std::string, double> values_of(const pdrnav_heading_output& o) {
+  std::map<std::string, double> v;
+  for (uint32_t i = 0; i < o.value_count; ++i) v[o.values[i].name] = o.values[i].value;
+  return v;
+}
+
 // A footfall at a PDR and fused heading of 30 deg, one 1.3-m stride north after the last.
 pdrnav_footfall footfall_at_30_deg() {
   pdrnav_footfall f{};
@@ -241,8 +248,7 @@ TEST_F(HdePluginTest, FootfallsBecomeHeadingCorrectionsOnceTheGridIsKnown) {
   EXPECT_NEAR(out.heading_rad, 0.0, 0.5 * kDeg);
   EXPECT_GT(out.variance_rad2, 0.0);
   EXPECT_EQ(host_.status, std::string(out.status));
-  std::map<std::string, double> values;
-  for (uint32_t i = 0; i < out.value_count; ++i) values[out.values[i].name] = out.values[i].value;
+  std::map<std::string, double> values = values_of(out);
   for (const char* name : {"state", "correction_deg", "sigma_deg", "drift_deg_h", "building_deg", "dominant_deg",
                            "leg_error_deg", "snaps", "refused"})
     EXPECT_TRUE(values.count(name)) << name;
@@ -282,9 +288,8 @@ TEST_F(HdePluginTest, ARestTakesThePdrsBiasVarianceFromAnAbi14Footfall) {
       out.struct_size = sizeof out;
       EXPECT_EQ(d_->on_footfall(inst, &f, nullptr, &out), PDRNAV_OK);
     }
-    double value = std::nan("");
-    for (uint32_t i = 0; i < out.value_count; ++i)
-      if (std::string(out.values[i].name) == "drift_sigma_deg_h") value = out.values[i].value;
+    const auto values = values_of(out);
+    const double value = values.count("drift_sigma_deg_h") ? values.at("drift_sigma_deg_h") : std::nan("");
     d_->destroy(inst);
     return value;
   };
@@ -318,9 +323,8 @@ TEST_F(HdePluginTest, StraightPathHearsTheNamedMagnetometer) {
       out.struct_size = sizeof out;
       EXPECT_EQ(d_->on_footfall(inst, &f, nullptr, &out), PDRNAV_OK);
     }
-    double value = -999.0;
-    for (uint32_t i = 0; i < out.value_count; ++i)
-      if (std::string(out.values[i].name) == "mag_offset_deg") value = out.values[i].value;
+    const auto values = values_of(out);
+    const double value = values.count("mag_offset_deg") ? values.at("mag_offset_deg") : -999.0;
     d_->destroy(inst);
     return value;
   };
@@ -354,9 +358,7 @@ TEST_F(HdePluginTest, ShadowHearsTheDriftOfTheInstanceThatSteers) {
     pdrnav_heading_output out{};
     out.struct_size = sizeof out;
     EXPECT_EQ(d_->on_footfall(inst, &f, nullptr, &out), PDRNAV_OK);
-    std::map<std::string, double> v;
-    for (uint32_t k = 0; k < out.value_count; ++k) v[out.values[k].name] = out.values[k].value;
-    return v;
+    return values_of(out);
   };
   for (int i = 0; i < 3; ++i) {
     const auto v = step(i);
