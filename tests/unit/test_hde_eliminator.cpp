@@ -5,6 +5,7 @@
 // in straight-path mode (a straight with drift, a 300-m bend), shadow mode and rests.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -60,6 +61,34 @@ WalkErrors drifting(double drift_deg_h, unsigned seed) {
   e.drift_deg_h = drift_deg_h;
   e.seed = seed;
   return e;
+}
+
+// f(drift_deg_h, seed) over drifts of +-150 deg/h and seeds 1-4 each: the mean and the
+// largest of its absolute values.
+struct Spread {
+  double mean = 0.0, worst = 0.0;
+};
+template <class F>
+Spread over_drifts_and_seeds(F f) {
+  Spread s;
+  for (double drift : {150.0, -150.0})
+    for (unsigned seed = 1; seed <= 4; ++seed) {
+      const double e = std::abs(f(drift, seed));
+      s.worst = std::max(s.worst, e);
+      s.mean += e / 8.0;
+    }
+  return s;
+}
+
+// That spread, printed by `figures` (a format for the mean and the worst), each below a limit.
+template <class F>
+void expect_over_drifts_and_seeds(F f, const char* figures, double mean_below, double worst_below) {
+  const Spread e = over_drifts_and_seeds(f);
+  std::printf("[ figures  ] ");
+  std::printf(figures, e.mean, e.worst);
+  std::printf("\n");
+  EXPECT_LT(e.mean, mean_below);
+  EXPECT_LT(e.worst, worst_below);
 }
 
 // A tunnel: a straight at 80 deg, a bend (300 m radius through 40 deg unless told: 209 m,
@@ -585,16 +614,8 @@ TEST(HdeEliminator, ABendAfterALongCorridorIsFoundAgainstTheDriftTheCorridorTaug
   // confirmed filter's drift, which the corridor's strides taught, the bend is found after
   // about 30 m whichever way the drift goes. Drifts of +-150 deg/h, seeds 1-4 each: 1.55 deg
   // worst on average (2.18 at worst); against the run's first drift 2.57 (4.63).
-  double worst = 0.0, sum = 0.0;
-  for (double drift : {150.0, -150.0})
-    for (unsigned seed = 1; seed <= 4; ++seed) {
-      const double e = corridor_bend_error_deg(drift, seed);
-      worst = std::max(worst, e);
-      sum += e / 8.0;
-    }
-  std::printf("[ figures  ] a bend after a corridor: %.2f deg worst on average, %.2f at worst\n", sum, worst);
-  EXPECT_LT(sum, 1.9);
-  EXPECT_LT(worst, 3.0);
+  expect_over_drifts_and_seeds(corridor_bend_error_deg, "a bend after a corridor: %.2f deg worst on average, %.2f at worst",
+                               1.9, 3.0);
 }
 
 namespace {
@@ -604,24 +625,18 @@ double value_of(const HdeOutput& o, const std::string& name) {
   return std::nan("");
 }
 
-// A building's corridor (grid mode, the grid configured, 250 m at 80 deg), a corner, and
-// then a tunnel that bends at once (straight-path mode: a 400-m radius through 40 deg, no
-// straight before it to measure a drift on), with a 150 deg/h drift either way. The grid
-// instance steers the corridor; the straight-path one, in shadow, hears its drift
-// (FootfallInput::host_drift, as the plugin reads params.drift_from) when `handed_over`;
-// at the corner the host hands over to it. The walked direction's error (deg) over the last
-// 10 strides of the bend.
-double bend_after_handover_error_deg(double drift_deg_h, unsigned seed, bool handed_over) {
+// A grid instance (the grid configured at 80 deg) steers a building's corridor; a
+// straight-path instance, in shadow, hears its drift (FootfallInput::host_drift, as the
+// plugin reads params.drift_from) when `handed_over`; the host hands over to it at
+// `handover`. The PDR drifts drift_deg_h. What the host's track walked, stride by stride.
+std::vector<FootfallRecord> grid_then_path(const Path& p, std::size_t handover, double drift_deg_h, unsigned seed,
+                                           bool handed_over) {
   auto grid_params = default_params();
   grid_params.building_heading_rad = 80.0 * kDeg;
   HeadingDriftEliminator grid(grid_params);
   HeadingDriftEliminator path(default_params(Mode::straight_path));
   path.set_active(false);
   Pdr pdr(drifting(drift_deg_h, seed));
-  Path p;
-  p.straight(80, 250).corner(80, 170);
-  const std::size_t handover = p.dirs.size();
-  p.arc(170, 400, 40);
   double correction = 0.0, variance = (0.5 * kDeg) * (0.5 * kDeg);
   std::vector<FootfallRecord> r;
   for (std::size_t i = 0; i < p.dirs.size(); ++i) {
@@ -650,7 +665,32 @@ double bend_after_handover_error_deg(double drift_deg_h, unsigned seed, bool han
     rec.fused_walk_dir = std::atan2(in.step_east_m, in.step_north_m) + correction;
     r.push_back(rec);
   }
+  return r;
+}
+
+// 250 m of corridor, a corner, and then a tunnel that bends at once (a 400-m radius through
+// 40 deg, no straight before it to measure a drift on); the handover at the corner. The
+// walked direction's error (deg) over the last 10 strides of the bend.
+double bend_after_handover_error_deg(double drift_deg_h, unsigned seed, bool handed_over) {
+  Path p;
+  p.straight(80, 250).corner(80, 170);
+  const std::size_t handover = p.dirs.size();
+  p.arc(170, 400, 40);
+  const auto r = grid_then_path(p, handover, drift_deg_h, seed, handed_over);
   return leg_error(r, r.size() - 10, r.size()) / kDeg;
+}
+
+// A tunnel walked in grid mode until the classifier says so (config/auto.yaml): 300 m of
+// straight, a 400-m bend through 25 deg that the grid instance finds and lets go, the
+// handover 35 m into it, 130 m more of the bend and the straight after it. The worst error
+// of the walked direction (deg) over 10-stride windows from the handover on.
+double handover_in_a_bend_error_deg(double drift_deg_h, unsigned seed) {
+  const BendTunnel t = bend_tunnel(300, 100, 400, 25);
+  const std::size_t handover = t.bend + static_cast<std::size_t>(35.0 / Path::kStride);
+  const auto r = grid_then_path(t.path, handover, drift_deg_h, seed, true);
+  double worst = 0.0;
+  for (std::size_t i = handover; i + 10 <= r.size(); i += 5) worst = std::max(worst, std::abs(leg_error(r, i, i + 10)));
+  return worst / kDeg;
 }
 }  // namespace
 
@@ -661,18 +701,62 @@ TEST(HdeEliminator, TheDriftOneInstanceLearntIsHandedToTheNext) {
   // (params.drift_from), the drift comes with the heading. Drifts of +-150 deg/h, seeds 1-4
   // each, the error at the end of the bend: 0.59 deg on average (1.55 at worst); seeded
   // alone, 9.84 on average.
-  double worst = 0.0, sum = 0.0, alone = 0.0;
-  for (double drift : {150.0, -150.0})
-    for (unsigned seed = 1; seed <= 4; ++seed) {
-      const double e = std::abs(bend_after_handover_error_deg(drift, seed, true));
-      worst = std::max(worst, e);
-      sum += e / 8.0;
-      alone += std::abs(bend_after_handover_error_deg(drift, seed, false)) / 8.0;
-    }
+  const Spread e = over_drifts_and_seeds([](double d, unsigned s) { return bend_after_handover_error_deg(d, s, true); });
+  const Spread alone =
+      over_drifts_and_seeds([](double d, unsigned s) { return bend_after_handover_error_deg(d, s, false); });
   std::printf("[ figures  ] the bend after the handover: %.2f deg on average, %.2f at worst; seeded alone %.2f\n",
-              sum, worst, alone);
-  EXPECT_LT(worst, 2.0);
-  EXPECT_GT(alone, 3.0);
+              e.mean, e.worst, alone.mean);
+  EXPECT_LT(e.worst, 2.0);
+  EXPECT_GT(alone.mean, 3.0);
+}
+
+TEST(HdeEliminator, AHandoverInABendTakesTheHeadingOfTheInstanceThatSteered) {
+  // A grid instance snapping the start of a bend it has not found yet keeps its variance
+  // level, so a straight-path shadow took its anchor there, in the bend, with the grid's
+  // heading pulled back by the snaps; at the handover the run was still the anchor's, and the
+  // bend's first 35 m were carried in as a straight stretch (tunnel-turn-in seed 6: 2.7 deg
+  // at once). An instance that says its drift (drift_from) hands over its heading and drift
+  // at the seed instead: no anchor while one steers. Drifts of +-150 deg/h, seeds 1-4 each:
+  // 1.26 deg worst on average, 1.96 at worst; anchored there, 3.18 and 4.03.
+  expect_over_drifts_and_seeds(handover_in_a_bend_error_deg,
+                               "a handover in a bend: %.2f deg worst on average, %.2f at worst", 2.0, 2.6);
+}
+
+namespace {
+// A straight-path instance in shadow behind a host whose heading is right to 0.5 deg and
+// which says the drift it corrects (as a drift_from instance does) to 20 deg/h: 300 m of
+// straight, then a 400-m bend through 25 deg. How far into the bend (m) the shadow's run
+// ends; the bend's length if it never does.
+double shadow_bend_found_after_m(double drift_deg_h, unsigned seed) {
+  HeadingDriftEliminator aid(default_params(Mode::straight_path));
+  aid.set_active(false);
+  Pdr pdr(drifting(drift_deg_h, seed));
+  const BendTunnel t = bend_tunnel(300, 100, 400, 25);
+  std::size_t last_strides = 0;
+  for (std::size_t i = 0; i < t.after; ++i) {
+    FootfallInput in = pdr.footfall(t.path.dirs[i]);
+    in.fused_heading_rad = wrap_two_pi(in.pdr_heading_rad - pdr.heading_error(in.t_s));
+    in.fused_heading_variance_rad2 = (0.5 * kDeg) * (0.5 * kDeg);
+    in.fused_absolute = true;
+    in.host_drift_rad_s = -drift_deg_h * kDeg / 3600.0;  // d = dc/dt, c = minus the PDR's error
+    in.host_drift_variance = std::pow(20.0 * kDeg / 3600.0, 2);
+    const auto strides = static_cast<std::size_t>(value_of(aid.on_footfall(in), "leg_strides"));
+    if (i > t.bend && strides < last_strides) return static_cast<double>(i - t.bend) * Path::kStride;
+    last_strides = strides;
+  }
+  return static_cast<double>(t.after - t.bend) * Path::kStride;
+}
+}  // namespace
+
+TEST(HdeEliminator, AShadowsRunEndsWhereTheBendBegins) {
+  // In shadow the turn test kept the drift of the run's first stride: at a door, the prior's
+  // 0 +- 80 deg/h, so a drift of 150 deg/h turning the PDR against a bend hid it, and the
+  // run that a handover carries (run_from_last_fix) went on into the bend. Against the drift
+  // the shadow follows, as while active against the confirmed filter's, the run ends 27 m
+  // into the bend on average (30 at worst), whichever way the drift goes; against the run's
+  // first drift 35 m with the drift and 65 m against it. Drifts of +-150 deg/h, seeds 1-4 each.
+  expect_over_drifts_and_seeds(shadow_bend_found_after_m, "a bend in shadow: found %.0f m in on average, %.0f at worst",
+                               35.0, 45.0);
 }
 
 TEST(HdeEliminator, ShadowFollowsTheHostAndActivationDoesNotJump) {

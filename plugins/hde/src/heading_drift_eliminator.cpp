@@ -169,6 +169,11 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
   if (!active_) {
     follow_host(in);
     reset_leg();
+    // The turn test in shadow, as while active, against a drift that no stride of its window
+    // told: the one the filter follows (the host's, or a drift_from instance's). The run's
+    // first stride's (at a door, the prior's 0 +- 80 deg/h) hid a tunnel's bend behind a
+    // drift of 150 deg/h for 300 m and more (tunnel-turn-in seed 6).
+    detector_.update_reference_drift(filter_.drift_rad_s(), filter_.drift_variance());
     if (p_.mode == Mode::grid && p_.learn_in_shadow) {
       update_grid_reference(in);
       if (brk != LegBreak::none) end_leg(brk, in.t_s);  // a curve's leg is withdrawn
@@ -231,6 +236,14 @@ void HeadingDriftEliminator::update_anchor(const FootfallInput& in) {
     return;
   }
   if (anchor_ && anchor_->run != run.front().id) anchor_.reset();
+  // A host steered by an instance that says its drift (drift_from) is held by strides, not
+  // fixed: its variance stays level while it snaps the start of a bend it has not found yet,
+  // and the anchor would keep that heading (tunnel-turn-in seed 6: 1-2 deg). Its heading and
+  // drift are handed over at the seed instead.
+  if (std::isfinite(in.host_drift_rad_s)) {
+    anchor_.reset();
+    return;
+  }
   if (!in.fused_absolute) return;
   if (anchor_ && in.fused_heading_variance_rad2 > 1.01 * anchor_->host_variance) return;
   // filter_ follows the host at this footfall.
