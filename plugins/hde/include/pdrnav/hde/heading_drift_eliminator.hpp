@@ -67,7 +67,8 @@ struct HdeParams {
   // A straight run under way when the instance is activated (the walk into a tunnel's portal
   // or through a building's door) carries on from the footfall of the run where the host's
   // absolute heading was best known, not from the activation (see anchor_): straight-path
-  // mode's stretch, grid mode's leg that learns the grid.
+  // mode's stretch, grid mode's leg that learns the grid. Not while a drift_from instance
+  // steers: its heading is held by strides, and comes at the seed with its drift.
   bool run_from_last_fix = true;
   StraightLegParams leg;
   DriftFilterParams filter;
