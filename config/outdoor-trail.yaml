@@ -45,3 +45,4 @@ aiding:
           heading_process_noise_deg2_s: 4.9e-3   # gyro ARW^2 (nIMU 4.2 deg/sqrt(h))
           bias_prior_sigma_deg_s: 0.022          # nIMU bias drift 80 deg/h
           bias_random_walk_deg_s_sqrt_s: 1.0e-4
+          turn_noise_pct: 1                      # a turn costs ~1 % of its angle (as HDE's)

@@ -99,25 +99,66 @@ TEST(MagHeadingFilter, EstimatesConstantGyroBias) {
 
 TEST(MagHeadingFilter, PredictionOnlyGrowsVarianceAsQSays) {
   HeadingFilterParams p;
-  p.bias_random_walk_deg_s_sqrt_s = 0.0;  // closed form: P00 = P0 + q t + sb^2 t^2
+  p.bias_random_walk_deg_s_sqrt_s = 0.0;  // closed form: P00 = P0 + q t + sb^2 t^2 + sum (f dpsi)^2
   HeadingKalmanFilter f(p);
   const double p0 = std::pow(1.0 * kDeg, 2);
   f.seed(45.0 * kDeg, p0);
   const double q = p.heading_process_noise_deg2_s * kDeg * kDeg;
   const double sb2 = std::pow(p.bias_prior_sigma_deg_s * kDeg, 2);
-  double t = 0.0, expected_heading = 45.0 * kDeg, prev_var = p0;
+  double t = 0.0, expected_heading = 45.0 * kDeg, prev_var = p0, turn_var = 0.0;
   for (int k = 0; k < 300; ++k) {
     const double dt = 1.1, dpsi = (k % 2 ? 3.0 : -2.0) * kDeg;
     f.predict(dpsi, dt);
     t += dt;
+    turn_var += std::pow(p.turn_noise_fraction * dpsi, 2);
     expected_heading += dpsi;  // bias estimate is 0: the increments are taken as they are
     EXPECT_GT(f.heading_variance_rad2(), prev_var);
     prev_var = f.heading_variance_rad2();
   }
   EXPECT_NEAR(f.heading_rad(), wrap_two_pi(expected_heading), 1e-9);
-  EXPECT_NEAR(f.heading_variance_rad2(), p0 + q * t + sb2 * t * t, 1e-12);
+  EXPECT_NEAR(f.heading_variance_rad2(), p0 + q * t + sb2 * t * t + turn_var, 1e-12);
   EXPECT_NEAR(f.bias_variance_rad2_s2(), sb2, 1e-18);
   EXPECT_EQ(f.statistics().updates_applied, 0u);
+}
+
+namespace {
+// A straight at 170 deg with a magnetic reading (1.5 deg noise) at every footfall, a U-turn in
+// 3 footfalls that the gyros make 1 % too long (1.8 deg), then 10 footfalls at 350 deg: the
+// heading's error (deg) at their end.
+double error_after_a_u_turn_deg(double turn_noise_fraction, unsigned seed) {
+  HeadingFilterParams p;
+  p.turn_noise_fraction = turn_noise_fraction;
+  HeadingKalmanFilter f(p);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.5 * kDeg);
+  double truth = 170.0 * kDeg;
+  f.seed(truth, std::pow(1.5 * kDeg, 2));
+  auto footfall = [&](double turn) {
+    truth = wrap_two_pi(truth + turn);
+    f.predict(1.01 * turn, 1.05);
+    f.update(wrap_two_pi(truth + n(rng)));
+  };
+  for (int k = 0; k < 60; ++k) footfall(0.0);
+  for (int k = 0; k < 3; ++k) footfall(60.0 * kDeg);
+  for (int k = 0; k < 10; ++k) footfall(0.0);
+  return wrap_pi(f.heading_rad() - truth) / kDeg;
+}
+}  // namespace
+
+TEST(MagHeadingFilter, ATurnsErrorIsLeftToTheReadingsAfterIt) {
+  // After a minute of readings the filter is sure of its heading to ~0.35 deg. Without a
+  // turn term it takes a U-turn's 1.8 deg as given and lets the readings remove it at its
+  // steady pace (a gain of ~0.05 a reading); with 1 % of each footfall's turn as noise the
+  // readings after the turn weigh more. Seeds 1-64, the mean error 10 footfalls after the
+  // turn: 0.26 deg, against 0.75 without.
+  double with = 0.0, without = 0.0;
+  for (unsigned seed = 1; seed <= 64; ++seed) {
+    with += error_after_a_u_turn_deg(0.01, seed) / 64.0;
+    without += error_after_a_u_turn_deg(0.0, seed) / 64.0;
+  }
+  std::printf("[ figures  ] 10 footfalls after a U-turn: %.2f deg with the turn term, %.2f without\n", with, without);
+  EXPECT_LT(std::abs(with), 0.5 * std::abs(without));
+  EXPECT_GT(std::abs(without), 0.5);
 }
 
 TEST(MagHeadingFilter, BiasSignFollowsEq17) {

@@ -343,6 +343,7 @@ TEST(MagModule, OutdoorTrailConfigStatesTheDefaults) {
   EXPECT_DOUBLE_EQ(filt.number("heading_process_noise_deg2_s", 0), d.filter.heading_process_noise_deg2_s);
   EXPECT_DOUBLE_EQ(filt.number("bias_prior_sigma_deg_s", 0), d.filter.bias_prior_sigma_deg_s);
   EXPECT_DOUBLE_EQ(filt.number("bias_random_walk_deg_s_sqrt_s", 0), d.filter.bias_random_walk_deg_s_sqrt_s);
+  EXPECT_DOUBLE_EQ(filt.number("turn_noise_pct", 0) / 100.0, d.filter.turn_noise_fraction);
 }
 
 // A stop after a disturbed stretch: the PDR filter's rest correction removes the drift it

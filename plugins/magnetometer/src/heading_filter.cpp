@@ -51,12 +51,14 @@ void HeadingKalmanFilter::predict(double dpsi, double dt) {
   A << 1.0, -dt, 0.0, 1.0;
   x_(0) = wrap_two_pi(x_(0) - dt * x_(1) + dpsi);
   // Eq. 18. Q is the exact discretisation of white heading noise q_h plus a bias random walk
-  // q_b over dt (the bias integrates into the heading, hence the dt^3/3 and cross terms).
+  // q_b over dt (the bias integrates into the heading, hence the dt^3/3 and cross terms),
+  // plus the turn's share q_t (turn_noise_fraction), which the paper leaves out.
   const double qh = p_.heading_process_noise_deg2_s * kDeg * kDeg;
   const double sb = p_.bias_random_walk_deg_s_sqrt_s * kDeg;
   const double qb = sb * sb;
   Eigen::Matrix2d Q;
-  Q << qh * dt + qb * dt * dt * dt / 3.0, -qb * dt * dt / 2.0,
+  const double qt = (p_.turn_noise_fraction * dpsi) * (p_.turn_noise_fraction * dpsi);
+  Q << qh * dt + qb * dt * dt * dt / 3.0 + qt, -qb * dt * dt / 2.0,
        -qb * dt * dt / 2.0, qb * dt;
   P_ = A * P_ * A.transpose() + Q;
   P_(0, 1) = P_(1, 0) = 0.5 * (P_(0, 1) + P_(1, 0));

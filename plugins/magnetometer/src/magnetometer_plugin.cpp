@@ -79,6 +79,7 @@ mag::ModuleParams read_params(const Host& h) {
   auto& f = p.filter;
   f.heading_process_noise_deg2_s = bounded(h, "filter.heading_process_noise_deg2_s", f.heading_process_noise_deg2_s, 0.0, 100.0);
   f.bias_random_walk_deg_s_sqrt_s = bounded(h, "filter.bias_random_walk_deg_s_sqrt_s", f.bias_random_walk_deg_s_sqrt_s, 0.0, 10.0);
+  f.turn_noise_fraction = bounded(h, "filter.turn_noise_pct", f.turn_noise_fraction * 100.0, 0.0, 100.0) / 100.0;
   f.bias_prior_sigma_deg_s = bounded(h, "filter.bias_prior_sigma_deg_s", f.bias_prior_sigma_deg_s, 0.0, 10.0);
   f.mag_heading_sigma_deg = bounded(h, "filter.mag_heading_sigma_deg", f.mag_heading_sigma_deg, 0.01, 90.0);
   f.gate_enabled = h.boolean("filter.gate", f.gate_enabled);

@@ -19,6 +19,12 @@ struct HeadingFilterParams {
   // Heading random walk: the gyro's angle random walk squared (nIMU 4.2 deg/sqrt(h)
   // -> 4.9e-3 deg^2/s).
   double heading_process_noise_deg2_s = 4.9e-3;
+  // A turn costs a foot-mounted MEMS INS about this fraction of its angle (the gyros' scale
+  // factor, 0.1-0.5 % on datasheets, and the foot's swing through the turn), as HDE's
+  // turn_noise_pct says: each prediction adds (fraction x turn)^2 to the heading's variance.
+  // The paper's heading noise is white in time only, so after a U-turn the filter held its
+  // pre-turn certainty and let the readings take the turn's error out at its steady pace.
+  double turn_noise_fraction = 0.01;
   // Bias random walk (rate of change of the bias), deg/s per sqrt(s).
   double bias_random_walk_deg_s_sqrt_s = 1e-4;
   // Initial bias standard deviation (nIMU bias drift 80 deg/h = 0.022 deg/s).
