@@ -91,6 +91,14 @@ void expect_over_drifts_and_seeds(F f, const char* figures, double mean_below, d
   EXPECT_LT(e.worst, worst_below);
 }
 
+// The worst error of the walked direction (deg) over 10-stride windows (every 5 strides)
+// from record `from` to the end.
+double worst_window_error_deg(const std::vector<FootfallRecord>& r, std::size_t from) {
+  double worst = 0.0;
+  for (std::size_t i = from; i + 10 <= r.size(); i += 5) worst = std::max(worst, std::abs(leg_error(r, i, i + 10)));
+  return worst / kDeg;
+}
+
 // A tunnel: a straight at 80 deg, a bend (300 m radius through 40 deg unless told: 209 m,
 // 0.19 deg per metre), a straight at 80 deg + the bend's angle; where the bend and the second
 // straight begin.
@@ -601,9 +609,7 @@ double corridor_bend_error_deg(double drift_deg_h, unsigned seed) {
   Pdr pdr(drifting(drift_deg_h, seed));
   const BendTunnel t = bend_tunnel(300, 100, 400, 25);
   const auto r = walk(t.path, pdr, host);
-  double worst = 0.0;
-  for (std::size_t i = t.bend; i + 10 <= r.size(); i += 5) worst = std::max(worst, std::abs(leg_error(r, i, i + 10)));
-  return worst / kDeg;
+  return worst_window_error_deg(r, t.bend);
 }
 }  // namespace
 
@@ -688,9 +694,7 @@ double handover_in_a_bend_error_deg(double drift_deg_h, unsigned seed) {
   const BendTunnel t = bend_tunnel(300, 100, 400, 25);
   const std::size_t handover = t.bend + static_cast<std::size_t>(35.0 / Path::kStride);
   const auto r = grid_then_path(t.path, handover, drift_deg_h, seed, true);
-  double worst = 0.0;
-  for (std::size_t i = handover; i + 10 <= r.size(); i += 5) worst = std::max(worst, std::abs(leg_error(r, i, i + 10)));
-  return worst / kDeg;
+  return worst_window_error_deg(r, handover);
 }
 }  // namespace
 

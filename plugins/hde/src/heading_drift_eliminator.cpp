@@ -169,11 +169,7 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
   if (!active_) {
     follow_host(in);
     reset_leg();
-    // The turn test in shadow, as while active, against a drift that no stride of its window
-    // told: the one the filter follows (the host's, or a drift_from instance's). The run's
-    // first stride's (at a door, the prior's 0 +- 80 deg/h) hid a tunnel's bend behind a
-    // drift of 150 deg/h for 300 m and more (tunnel-turn-in seed 6).
-    detector_.update_reference_drift(filter_.drift_rad_s(), filter_.drift_variance());
+    update_turn_reference();
     if (p_.mode == Mode::grid && p_.learn_in_shadow) {
       update_grid_reference(in);
       if (brk != LegBreak::none) end_leg(brk, in.t_s);  // a curve's leg is withdrawn
@@ -206,11 +202,7 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
     straight_path_step(in, out, brk);
     observe_magnetometer(in);
   }
-  // The next turn test against a drift no stride of its window has told: the confirmed
-  // filter's while a leg or stretch is held (it measures a stride only a window after it),
-  // else the filter's, which no stride measures between them.
-  const DriftFilter& ref = filter_.has_leg() ? confirmed_ : filter_;
-  detector_.update_reference_drift(ref.drift_rad_s(), ref.drift_variance());
+  update_turn_reference();
 
   if (out.has_correction) {
     out.correction_rad = filter_.correction_rad();
@@ -221,6 +213,17 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
   }
   fill_values(in, out);
   return out;
+}
+
+// The next turn test against a drift no stride of its window has told: the confirmed
+// filter's while a leg or stretch is held (it measures a stride only a window after it), else
+// the filter's, which no stride measures between them; in shadow that is the drift it follows
+// (the host's, or a drift_from instance's). The run's first stride's drift, the detector's
+// own reference, was the prior's at a door (0 +- 80 deg/h), and in shadow it hid a tunnel's
+// bend behind a drift of 150 deg/h for 300 m and more (tunnel-turn-in seed 6).
+void HeadingDriftEliminator::update_turn_reference() {
+  const DriftFilter& ref = filter_.has_leg() ? confirmed_ : filter_;
+  detector_.update_reference_drift(ref.drift_rad_s(), ref.drift_variance());
 }
 
 // Inactive: the anchor is the footfall of the run where the host's absolute heading had its

@@ -144,6 +144,7 @@ class HeadingDriftEliminator {
   void update_grid_reference(const FootfallInput& in);
   void offer_for_learning(const FootfallInput& in);
   void observe_magnetometer(const FootfallInput& in);
+  void update_turn_reference();
   void update_anchor(const FootfallInput& in);
   bool carry_run_from_anchor(double t_s);
   double mag_variance() const;  // of one magnetic heading, rad^2: measured, or the prior
