@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(pdrnav VERSION 0.11.4 DESCRIPTION "Foot-mounted pedestrian dead reckoning framework" LANGUAGES C CXX)
+project(pdrnav VERSION 0.11.5 DESCRIPTION "Foot-mounted pedestrian dead reckoning framework" LANGUAGES C CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

@@ -458,37 +458,94 @@ TEST(HdeEliminator, TheCurvesLastMetresAfterItsBreakAreNotTakenForDrift) {
 }
 
 namespace {
-// A rail tunnel: 400 m straight, a 300-m radius bend through 40 deg, 400 m straight, with a
-// drift that grows from 30 to 120 deg/h as the bend begins (the walker's pace changes), which
-// the stretch before it cannot foresee. A magnetometer, when given, reads the true heading of
-// body x with a 5-deg offset, the rails' +-8 deg pattern of 35 m, and 1 deg of noise, weighed
-// at the prior (40 deg a reading) or as the stretches measured it. The walked direction's
-// error (deg) over the last stretch's strides.
-enum class Magnetometer { none, prior, measured };
-double tunnel_after_bend_error_deg(Magnetometer m, unsigned seed) {
+// A rail tunnel's disturbed magnetometer: the true heading of body x with a 5-deg offset, the
+// rails' +-8 deg pattern of 35 m, and 1 deg of noise (mount yaw 7 deg, as the PDR's).
+class RailMagnetometer {
+ public:
+  explicit RailMagnetometer(unsigned seed) : rng_(seed + 100) {}
+  double heading_rad(double true_dir, double s_m) {
+    return wrap_two_pi(true_dir + (7.0 + 5.0 + 8.0 * std::sin(2.0 * std::numbers::pi * s_m / 35.0) + noise_(rng_)) * kDeg);
+  }
+
+ private:
+  std::mt19937 rng_;
+  std::normal_distribution<double> noise_{0.0, 1.0};
+};
+
+HdeParams tunnel_params_with_magnetometer(bool measured) {
   auto params = default_params(Mode::straight_path);
-  params.use_magnetometer = m != Magnetometer::none;
+  params.use_magnetometer = true;
   params.mag_stride_sigma_rad = 40.0 * kDeg;  // the plugin's defaults
   params.mag_offset_walk_rad_sqrt_m = 0.05 * kDeg;
-  params.mag_sigma_measured = m == Magnetometer::measured;
+  params.mag_sigma_measured = measured;
+  return params;
+}
+
+// A rail tunnel: 400 m straight, a 300-m radius bend through 40 deg, 400 m straight, with a
+// drift that grows from 30 to 120 deg/h as the bend begins (the walker's pace changes), which
+// the stretch before it cannot foresee. A RailMagnetometer, when given, weighed at the prior
+// (40 deg a reading) or as the stretches measured it. The walked direction's error (deg) over
+// the last stretch's strides.
+enum class Magnetometer { none, prior, measured };
+double tunnel_after_bend_error_deg(Magnetometer m, unsigned seed) {
+  auto params = tunnel_params_with_magnetometer(m == Magnetometer::measured);
+  params.use_magnetometer = m != Magnetometer::none;
   HeadingDriftEliminator aid(params);
   Host host(aid);
   Pdr pdr(drifting(30.0, seed));
   const BendTunnel t = bend_tunnel(400, 400);
   const Path& p = t.path;
-  std::mt19937 rng(seed + 100);
-  std::normal_distribution<double> noise(0.0, 1.0);
+  RailMagnetometer mag(seed);
   std::vector<FootfallRecord> r;
   for (std::size_t i = 0; i < p.dirs.size(); ++i) {
     if (i == t.bend) pdr.wander(120.0);
     FootfallInput in = pdr.footfall(p.dirs[i]);
-    const double s = Path::kStride * static_cast<double>(i);
-    if (m != Magnetometer::none)
-      in.mag_heading_rad = wrap_two_pi(p.dirs[i] + (7.0 + 5.0 + 8.0 * std::sin(2.0 * std::numbers::pi * s / 35.0) +
-                                                    noise(rng)) * kDeg);  // mount yaw 7 deg, as the PDR's
+    if (m != Magnetometer::none) in.mag_heading_rad = mag.heading_rad(p.dirs[i], Path::kStride * static_cast<double>(i));
     r.push_back(host.step(in, p.dirs[i]));
   }
   return leg_error(r, t.after + 40, r.size()) / kDeg;
+}
+
+// The same tunnel entered while another aid steered (a corridor's grid, the host's heading
+// right to 0.5 deg, its drift to 10 deg/h): this instance is activated only where the bend begins, seeded with the
+// host's heading. The magnetometer flags its field disturbed throughout, or (flagged false)
+// says nothing about it. The walked direction's error (deg) over the last stretch.
+double shadowed_tunnel_error_deg(bool flagged, unsigned seed) {
+  HeadingDriftEliminator aid(tunnel_params_with_magnetometer(true));
+  aid.set_active(false);
+  Pdr pdr(drifting(30.0, seed));
+  const BendTunnel t = bend_tunnel(400, 400);
+  const Path& p = t.path;
+  RailMagnetometer mag(seed);
+  std::mt19937 rng(seed + 200);
+  std::normal_distribution<double> host_noise(0.0, 0.5 * kDeg);
+  const double host_variance = (0.5 * kDeg) * (0.5 * kDeg);
+  auto footfall = [&](std::size_t i) {
+    FootfallInput in = pdr.footfall(p.dirs[i]);
+    in.mag_heading_rad = mag.heading_rad(p.dirs[i], Path::kStride * static_cast<double>(i));
+    in.mag_disturbed = flagged;
+    return in;
+  };
+  for (std::size_t i = 0; i < t.bend; ++i) {
+    FootfallInput in = footfall(i);
+    in.fused_heading_rad = wrap_two_pi(in.pdr_heading_rad - pdr.heading_error(in.t_s) + host_noise(rng));
+    in.fused_heading_variance_rad2 = host_variance;
+    in.fused_absolute = true;
+    in.host_drift_rad_s = -30.0 * kDeg / 3600.0;  // the steering aid knows the drift (drift_from)
+    in.host_drift_variance = std::pow(10.0 * kDeg / 3600.0, 2);
+    aid.on_footfall(in);
+  }
+  pdr.wander(120.0);
+  FootfallInput in = footfall(t.bend);
+  Host host(aid);
+  host.set_absolute(true);
+  host.set_correction(wrap_pi(-pdr.heading_error(in.t_s)));
+  aid.seed(wrap_two_pi(in.pdr_heading_rad + host.correction()), host_variance);
+  aid.set_active(true);
+  std::vector<FootfallRecord> r;
+  r.push_back(host.step(in, p.dirs[t.bend]));
+  for (std::size_t i = t.bend + 1; i < p.dirs.size(); ++i) r.push_back(host.step(footfall(i), p.dirs[i]));
+  return leg_error(r, t.after + 40 - t.bend, r.size()) / kDeg;
 }
 }  // namespace
 
@@ -516,6 +573,27 @@ TEST(HdeEliminator, AMagneticHeadingCarriesTheHeadingThroughABend) {
   }
   EXPECT_LT(sum[1], 0.6 * sum[0]);
   EXPECT_LT(sum[2], 0.6 * sum[1]);
+}
+
+TEST(HdeEliminator, AShadowMeasuresTheDisturbanceItIsActivatedIn) {
+  // Activated where a bend begins, the instance has seen no stretch of its own: without more
+  // it weighs the disturbed headings at the prior (40 deg a reading) and learns their offset
+  // from the bend's first readings, while the drift jumps by 90 deg/h. In shadow it measured
+  // the rails' pattern against the host's heading on the 400-m straight before (14 deg a
+  // reading, the offset to 1.1 deg) and starts from that: 1.4-1.8 deg left after the bend,
+  // against 3.2-4.0 deg. (Active from the start, the same tunnel leaves 0.3-0.4 deg: the
+  // stretch before the bend also learnt the drift and the offset together.)
+  double sum_measured = 0.0, sum_prior = 0.0;
+  for (unsigned seed : {1u, 2u, 3u, 4u}) {
+    const double measured = shadowed_tunnel_error_deg(true, seed);
+    const double prior = shadowed_tunnel_error_deg(false, seed);
+    std::printf("[ figures  ] seed %u: %.2f measured in shadow, %.2f at the prior weight\n", seed, measured, prior);
+    EXPECT_LT(std::abs(measured), 2.2) << "seed " << seed;
+    EXPECT_LT(std::abs(measured), 0.6 * std::abs(prior)) << "seed " << seed;
+    sum_measured += std::abs(measured);
+    sum_prior += std::abs(prior);
+  }
+  EXPECT_LT(sum_measured, 0.5 * sum_prior);
 }
 
 namespace {

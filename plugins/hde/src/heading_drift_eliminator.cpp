@@ -49,6 +49,21 @@ void HeadingDriftEliminator::set_active(bool active) {
   filter_.forget_offset();
   confirmed_.forget_offset();
   mag_noise_.reset();
+  shadow_offset_.reset();
+  if (active) {
+    // ... unless this disturbance was measured in shadow (shadow_mag_noise_): then the weight
+    // carries on from what the straights before showed, and the offset starts from what they
+    // said against the host's heading, which the seed hands over.
+    ShadowMagNoise& sh = shadow_mag_noise_;
+    if (sh.estimate.ready()) {
+      mag_noise_ = sh.estimate;
+      mag_noise_.break_run();
+      mag_noise_reference_ = sh.reference;
+      mag_calibration_ = sh.calibration;
+      shadow_offset_ = {wrap_pi(sh.reference + sh.offset), sh.offset_variance};
+    }
+    sh = ShadowMagNoise{};
+  }
   reset_leg();
   // The run is kept (PDR-frame strides, whoever steers): it may carry into the activation
   // (anchor_), and the seed restarts the detector when it does not.
@@ -176,6 +191,7 @@ HdeOutput HeadingDriftEliminator::on_footfall(const FootfallInput& in) {
       offer_for_learning(in);
     }
     update_anchor(in);
+    observe_magnetometer_in_shadow(in);
     out.state = HdeState::shadow;
     out.status = "shadow: following the host";
     last_output_.reset();
@@ -614,6 +630,7 @@ void HeadingDriftEliminator::observe_magnetometer(const FootfallInput& in) {
     filter_.forget_offset();
     confirmed_.forget_offset();
     mag_noise_.reset();
+    shadow_offset_.reset();
     mag_calibration_ = in.mag_calibration;
   }
   const double z = wrap_pi(in.mag_heading_rad - in.pdr_heading_rad);
@@ -625,8 +642,11 @@ void HeadingDriftEliminator::observe_magnetometer(const FootfallInput& in) {
   for (DriftFilter* f : {&filter_, &confirmed_}) {
     if (f == &confirmed_ && !filter_.has_leg()) continue;
     if (!f->has_offset()) {
-      f->start_offset(z, r);
-      continue;
+      if (!shadow_offset_) {
+        f->start_offset(z, r);
+        continue;
+      }
+      f->start_offset(wrap_pi(f->correction_rad() + shadow_offset_->first), shadow_offset_->second);
     }
     const double nu = f->offset_innovation(z);
     const double b = f->offset_rad();
@@ -641,6 +661,54 @@ void HeadingDriftEliminator::observe_magnetometer(const FootfallInput& in) {
       if (mag_noise_.readings() == 0) mag_noise_reference_ = b;
       mag_noise_.add(wrap_pi(nu + b - mag_noise_reference_));
     }
+  }
+  if (filter_.has_offset()) shadow_offset_.reset();
+}
+
+// Inactive, the held heading is the host's (filter_ follows it), and a straight run is one the
+// detector sees. Only readings the magnetometer flags disturbed count: a clean field outdoors
+// is not the structure's, and would make a tunnel's readings look better than they are.
+void HeadingDriftEliminator::observe_magnetometer_in_shadow(const FootfallInput& in) {
+  if (!p_.use_magnetometer || !p_.mag_sigma_measured || !std::isfinite(in.mag_heading_rad)) return;
+  ShadowMagNoise& sh = shadow_mag_noise_;
+  if (in.mag_calibration != sh.calibration) {
+    sh = ShadowMagNoise{};
+    sh.calibration = in.mag_calibration;
+  }
+  // The offset wanders with every metre, read or not.
+  if (sh.offset_variance >= 0.0)
+    sh.offset_variance += sq(p_.mag_offset_walk_rad_sqrt_m) * std::hypot(in.step_east_m, in.step_north_m);
+  if (!in.mag_disturbed) {
+    sh.estimate.break_run();
+    if (++sh.clean_in_row >= MagneticNoiseEstimate::kBatchSizes.front()) {
+      sh = ShadowMagNoise{};
+      sh.calibration = in.mag_calibration;
+    }
+    return;
+  }
+  sh.clean_in_row = 0;
+  if (!detector_.straight()) {
+    sh.estimate.break_run();
+    return;
+  }
+  if (detector_.run().front().id != sh.run) {
+    sh.estimate.break_run();
+    sh.run = detector_.run().front().id;
+  }
+  const double r = wrap_pi(in.mag_heading_rad - in.pdr_heading_rad - filter_.correction_rad());
+  if (sh.estimate.readings() == 0) sh.reference = r;
+  const double z = wrap_pi(r - sh.reference);
+  sh.estimate.add(z);
+  // The offset's scalar Kalman filter, as DriftFilter's offset state would run it here.
+  const double rv =
+      sh.estimate.ready() ? std::max(kMinVariance, sh.estimate.variance_rad2()) : sq(p_.mag_stride_sigma_rad);
+  if (sh.offset_variance < 0.0) {
+    sh.offset = z;
+    sh.offset_variance = rv;
+  } else {
+    const double k = sh.offset_variance / (sh.offset_variance + rv);
+    sh.offset += k * (z - sh.offset);
+    sh.offset_variance *= 1.0 - k;
   }
 }
 

@@ -144,6 +144,7 @@ class HeadingDriftEliminator {
   void update_grid_reference(const FootfallInput& in);
   void offer_for_learning(const FootfallInput& in);
   void observe_magnetometer(const FootfallInput& in);
+  void observe_magnetometer_in_shadow(const FootfallInput& in);
   void update_turn_reference();
   void update_anchor(const FootfallInput& in);
   bool carry_run_from_anchor(double t_s);
@@ -191,6 +192,25 @@ class HeadingDriftEliminator {
   double mag_calibration_ = 0.0;       // FootfallInput::mag_calibration the offset belongs to
   MagneticNoiseEstimate mag_noise_;    // what one magnetic heading is worth, measured
   double mag_noise_reference_ = 0.0;   // the offset when it began: its residuals are z - c - this
+  // Inactive: the same measure, taken on the disturbed readings of straight runs against the
+  // host's heading, so that an instance activated after a disturbed straight it only shadowed
+  // (a tunnel entered while a corridor's grid steered) starts from the structure's measured
+  // field, not from the prior, in the bend that follows. It belongs to one disturbance: a
+  // clean stretch as long as the smallest batch, or a new calibration, starts it again.
+  struct ShadowMagNoise {
+    MagneticNoiseEstimate estimate;
+    double reference = 0.0;     // the first residual z - c: the others are taken against it
+    double calibration = -1.0;  // FootfallInput::mag_calibration it belongs to
+    std::size_t clean_in_row = 0;
+    std::uint64_t run = 0;      // first stride of the run its current windows are in
+    // The offset z - c as the live filter would learn it (a random walk per metre, read at
+    // the measured weight), less the reference: the activation's filters start from it.
+    double offset = 0.0;
+    double offset_variance = -1.0;  // < 0: none yet
+  };
+  ShadowMagNoise shadow_mag_noise_;
+  // The offset (rad) and its variance that the next activation's filters start from.
+  std::optional<std::pair<double, double>> shadow_offset_;
 
   LegState leg_state_ = LegState::none;
   std::uint64_t leg_id_ = 0;  // id of the current leg's first stride
