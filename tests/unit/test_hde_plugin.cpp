@@ -336,6 +336,52 @@ TEST_F(HdePluginTest, StraightPathHearsTheNamedMagnetometer) {
   EXPECT_HAS(host_.warnings[0], "params.magnetometer: instance 'mag' has not spoken before this one");
 }
 
+// In shadow, straight-path mode measures the readings the magnetometer flags DISTURBED along
+// a straight run (the weight and the offset), and an activation within that disturbance starts
+// from them: the first active footfall's offset is the run's (7 deg), not that footfall's own
+// reading (15 deg), and the weight is measured, not the 40-deg prior. Clean readings are not
+// the structure's and are not measured.
+TEST_F(HdePluginTest, StraightPathMeasuresTheDisturbanceInShadow) {
+  auto first_active = [&](uint32_t flags) {
+    host_ = FakeHost{};
+    host_.texts = {{"mode", "straight-path"}, {"magnetometer", "mag"}};
+    pdrnav_instance* inst = create();
+    EXPECT_NE(inst, nullptr);
+    if (!inst) return std::map<std::string, double>{};
+    EXPECT_EQ(d_->set_active(inst, 0), PDRNAV_OK);
+    pdrnav_footfall f = footfall_at_30_deg();
+    pdrnav_heading_output out{};
+    const int shadowed = 150;  // 195 m of straight: the estimate needs 96 readings
+    for (int i = 0; i <= shadowed; ++i) {
+      if (i == shadowed) {
+        EXPECT_EQ(d_->set_active(inst, 1), PDRNAV_OK);
+      }
+      // The rails' pattern, +-8 deg over 25 strides, about an offset of 7 deg; the activation's
+      // reading at its crest.
+      const double pattern = i == shadowed ? 8.0 : 8.0 * std::sin(2.0 * std::numbers::pi * i / 25.0);
+      pdrnav_heading_output mag = output_saying({{"mag_heading_deg", 37.0 + pattern}, {"calibrations", 1.0}});
+      mag.flags = flags;
+      host_.spoken["mag"] = mag;
+      f.index = static_cast<std::uint64_t>(i);
+      f.t = 1.1 * (i + 1);
+      out = pdrnav_heading_output{};
+      out.struct_size = sizeof out;
+      EXPECT_EQ(d_->on_footfall(inst, &f, nullptr, &out), PDRNAV_OK);
+    }
+    auto values = values_of(out);
+    d_->destroy(inst);
+    return values;
+  };
+  const auto disturbed = first_active(PDRNAV_FLAG_DISTURBED);
+  ASSERT_TRUE(disturbed.count("mag_offset_deg") && disturbed.count("mag_sigma_deg"));
+  EXPECT_NEAR(disturbed.at("mag_offset_deg"), 7.0, 1.0);
+  EXPECT_LT(disturbed.at("mag_sigma_deg"), 20.0);
+  const auto clean = first_active(0);
+  ASSERT_TRUE(clean.count("mag_offset_deg") && clean.count("mag_sigma_deg"));
+  EXPECT_NEAR(clean.at("mag_offset_deg"), 15.0, 1e-6);
+  EXPECT_NEAR(clean.at("mag_sigma_deg"), 40.0, 1e-6);
+}
+
 // params.drift_from: in shadow, the drift of the first named instance that steers (its
 // output is not none) and says drift_deg_h and drift_sigma_deg_h is taken over with the
 // heading; one that has stopped steering is not heard, and a name that never speaks is warned

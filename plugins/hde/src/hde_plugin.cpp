@@ -270,7 +270,7 @@ class HdePlugin final : public pdrnav::sdk::HeadingAidPlugin {
     if (!heading) return;
     in.mag_heading_rad = *heading * kDeg;
     in.mag_calibration = pdrnav::sdk::named_value(*o, "calibrations").value_or(0.0);
-    in.mag_disturbed = pdrnav::sdk::named_value(*o, "disturbed").value_or(0.0) != 0.0;
+    in.mag_disturbed = (o->flags & PDRNAV_FLAG_DISTURBED) != 0;
   }
 
   // The drift of the first instance of params.drift_from that steers the host (its output is

@@ -35,7 +35,7 @@ struct FootfallInput {
   // moves every later heading, so the offset is learnt again.
   double mag_heading_rad = std::numeric_limits<double>::quiet_NaN();
   double mag_calibration = 0.0;
-  bool mag_disturbed = false;  // the magnetometer instance flags this footfall's field disturbed
+  bool mag_disturbed = false;  // that instance flags its output DISTURBED at this footfall
   // The residual drift (dc/dt, rad/s, and its variance) that the aid steering the host
   // corrects, when that aid is one of params.drift_from and says it (values drift_deg_h and
   // drift_sigma_deg_h); NaN otherwise. Wherever the filter follows the host (inactive, grid
