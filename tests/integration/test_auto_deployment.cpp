@@ -199,6 +199,25 @@ TEST_F(AutoDeployment, TunnelsWithBends) {
   }
 }
 
+// A tunnel entered round a corner (tunnel-turn-in): its first straight reads as a corridor and
+// the grid instance steers it, so the tunnel instance takes over only at the first bend
+// (docs/contexts.md). Target: max <= 2 % of distance, as every tunnel. Seeds 5 and 8 missed it
+// until stop 34 (2.83, 2.93 %): the tunnel instance then read the magnetometer through that
+// bend at the prior's weight; since, it starts from what its shadow measured on the straight
+// (1.82, 1.30 %; docs/hde.md). No agreement bound: the first straight is indoor by design.
+TEST_F(AutoDeployment, ATunnelEnteredRoundACorner) {
+  calibrate_on_a_previous_walk("tunnel-turn-in");
+  for (int seed : {5, 8}) {
+    const std::string sim = simulate("tunnel-turn-in", seed);
+    warm_start();
+    const std::string a = run(sim, "auto.yaml", "auto");
+    std::printf("[ figures  ] tunnel-turn-in seed %d: auto mean %.3f %% max %.3f %%\n", seed, json_number(a, "mean_pct"),
+                json_number(a, "max_pct"));
+    EXPECT_LE(json_number(a, "max_pct"), 2.0) << seed;
+    fs::remove_all(sim);
+  }
+}
+
 // A clean trail: outdoor on >= 98 % of the footfalls, and no worse than the outdoor
 // deployment.
 TEST_F(AutoDeployment, TrailStaysOutdoor) {
