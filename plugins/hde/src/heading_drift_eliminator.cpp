@@ -634,7 +634,7 @@ void HeadingDriftEliminator::observe_magnetometer(const FootfallInput& in) {
     mag_calibration_ = in.mag_calibration;
   }
   const double z = wrap_pi(in.mag_heading_rad - in.pdr_heading_rad);
-  const double r = mag_variance();
+  const double r = mag_variance(mag_noise_);
   // While a stretch holds the heading, the live filter's residual is the structure's field:
   // what the weight is measured from (magnetic_noise_estimate.hpp).
   const bool measure_noise = p_.mag_sigma_measured && filter_.has_leg() && filter_.has_offset();
@@ -700,8 +700,7 @@ void HeadingDriftEliminator::observe_magnetometer_in_shadow(const FootfallInput&
   const double z = wrap_pi(r - sh.reference);
   sh.estimate.add(z);
   // The offset's scalar Kalman filter, as DriftFilter's offset state would run it here.
-  const double rv =
-      sh.estimate.ready() ? std::max(kMinVariance, sh.estimate.variance_rad2()) : sq(p_.mag_stride_sigma_rad);
+  const double rv = mag_variance(sh.estimate);
   if (sh.offset_variance < 0.0) {
     sh.offset = z;
     sh.offset_variance = rv;
@@ -712,9 +711,8 @@ void HeadingDriftEliminator::observe_magnetometer_in_shadow(const FootfallInput&
   }
 }
 
-double HeadingDriftEliminator::mag_variance() const {
-  return p_.mag_sigma_measured && mag_noise_.ready() ? std::max(kMinVariance, mag_noise_.variance_rad2())
-                                                     : sq(p_.mag_stride_sigma_rad);
+double HeadingDriftEliminator::mag_variance(const MagneticNoiseEstimate& e) const {
+  return p_.mag_sigma_measured && e.ready() ? std::max(kMinVariance, e.variance_rad2()) : sq(p_.mag_stride_sigma_rad);
 }
 
 void HeadingDriftEliminator::fill_values(const FootfallInput& in, HdeOutput& out) const {
@@ -734,7 +732,7 @@ void HeadingDriftEliminator::fill_values(const FootfallInput& in, HdeOutput& out
     if (p_.use_magnetometer) {
       v("mag_offset_deg", filter_.has_offset() ? filter_.offset_rad() / kDeg : kNaN);
       v("mag_offset_sigma_deg", filter_.has_offset() ? std::sqrt(std::max(0.0, filter_.offset_variance())) / kDeg : kNaN);
-      v("mag_sigma_deg", std::sqrt(mag_variance()) / kDeg);
+      v("mag_sigma_deg", std::sqrt(mag_variance(mag_noise_)) / kDeg);
     }
   }
   v("leg_strides", static_cast<double>(detector_.run().size()));

@@ -148,7 +148,8 @@ class HeadingDriftEliminator {
   void update_turn_reference();
   void update_anchor(const FootfallInput& in);
   bool carry_run_from_anchor(double t_s);
-  double mag_variance() const;  // of one magnetic heading, rad^2: measured, or the prior
+  // Of one magnetic heading, rad^2: as the estimate measured it once ready, else the prior.
+  double mag_variance(const MagneticNoiseEstimate& e) const;
   void fill_values(const FootfallInput& in, HdeOutput& out) const;
 
   HdeParams p_;
